@@ -1,0 +1,43 @@
+# csph: the two set-up commands (each installs what it needs into .venv on its own)
+#   make run    create .venv, install csph, run cases/slope_2to1.yaml
+#   make test   create .venv, install csph with test extras, run the tests and the linter
+PYTHON ?= python3
+VENV := .venv
+BIN := $(VENV)/bin
+CASE ?= cases/slope_2to1.yaml
+SPACING ?=
+SPACING_ARG := $(if $(SPACING),--spacing $(SPACING),)
+
+.PHONY: run test lint bench check-cases clean
+
+$(BIN)/activate:
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/pip install -q --upgrade pip
+
+$(VENV)/.installed: pyproject.toml | $(BIN)/activate
+	$(BIN)/pip install -q -e .
+	touch $@
+
+$(VENV)/.installed-test: pyproject.toml | $(BIN)/activate
+	$(BIN)/pip install -q -e '.[test]'
+	touch $@ $(VENV)/.installed
+
+run: $(VENV)/.installed
+	$(BIN)/csph run $(CASE) $(SPACING_ARG)
+
+test: $(VENV)/.installed-test
+	$(BIN)/python -m pytest -q
+	$(BIN)/ruff check .
+
+lint: $(VENV)/.installed-test
+	$(BIN)/ruff check .
+
+bench: $(VENV)/.installed
+	$(BIN)/csph bench --threads 1 --json runs/bench_1thread.json
+	$(BIN)/csph bench --json runs/bench.json
+
+check-cases: $(VENV)/.installed
+	for c in cases/*.yaml; do $(BIN)/csph check $$c > /dev/null || exit 1; done
+
+clean:
+	rm -rf runs

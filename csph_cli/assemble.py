@@ -1,0 +1,44 @@
+"""Case + scene -> Model: resolve the paper's constants (c_s, B, D, stroke) for one run."""
+
+import math
+
+from .analysis.theory import stroke_for_height
+from .case import Case
+from .model.eos import tait_b
+from .model.model import Model, Paddle, Physics
+from .scene import Scene
+
+
+def physics_of(case: Case, scene: Scene) -> Physics:
+    """c_s = factor sqrt(g (d + H)) (paper, eq. 9); D = g (d + H) unless given (eq. 10)."""
+    sph, g = case.sph, case.gravity
+    d, wave_h = scene.still_level, scene.wave_height
+    v = math.sqrt(g * (d + wave_h))
+    c_ref = sph.sound_speed_factor * v
+    return Physics(
+        spacing=scene.spacing, h=sph.h_factor * scene.spacing, rho_ref=case.fluid.density,
+        gravity=g, depth=d, wave_height=wave_h, c_ref=c_ref,
+        b_tait=tait_b(case.fluid.density, c_ref, sph.gamma), gamma=sph.gamma, alpha=sph.alpha,
+        beta=sph.beta, xsph=sph.xsph,
+        lj_d=sph.lj.D if sph.lj.D is not None else g * (d + wave_h), lj_n1=sph.lj.n1,
+        lj_n2=sph.lj.n2, cfl=sph.cfl, shepard_every=sph.shepard_every)
+
+
+def paddle_of(case: Case, scene: Scene) -> Paddle | None:
+    """The wavemaker motion; the stroke from linear wavemaker theory when a height is given."""
+    wm = case.geometry.wavemaker
+    if wm is None:
+        return None
+    hinge = wm.hinge_z if wm.type == "flap" else 0.0
+    stroke = wm.stroke
+    if stroke is None:
+        stroke = stroke_for_height(wm.type, wm.height, wm.period, scene.still_level, hinge,
+                                   case.gravity)
+    return Paddle(kind=wm.type, x=wm.x, hinge_z=hinge, arm=scene.still_level - hinge,
+                  stroke=stroke, omega=2.0 * math.pi / wm.period, ramp=wm.ramp)
+
+
+def build_model(case: Case, scene: Scene) -> Model:
+    """The Model of a case at t = 0."""
+    return Model(scene.fluid_x, scene.fluid_z, scene.fluid_surface, scene.fixed, scene.paddle,
+                 scene.box, physics_of(case, scene), paddle_of(case, scene))

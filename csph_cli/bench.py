@@ -1,0 +1,138 @@
+"""`csph bench`: particle-steps per second of the paper's scheme on a fixed dam-break scene.
+
+Particle-steps per second = (fluid + boundary particles) x steps / wall second, the figure
+DualSPHysics and SPHysics report. A step of the paper's predictor-corrector evaluates the rates
+twice. Phase split: the same steps replayed phase by phase (cell sort, rates, integration), each
+timed on its own; "other" is what the fused loop spends beyond their sum.
+"""
+
+import json
+import math
+import subprocess
+import sys
+import time
+import tracemalloc
+from pathlib import Path
+
+import numba
+
+from .assemble import build_model
+from .case import case_from_dict
+from .model.cells import bin_particles, permute_carried
+from .model.eos import equation_of_state
+from .model.rates import compute_rates
+from .model.step import final_step, half_step, save_start, time_step
+from .scene import build_scene
+
+TANK_LENGTH, TANK_HEIGHT, COLUMN_WIDTH, COLUMN_HEIGHT = 4.0, 2.5, 1.0, 2.0
+PARTICLE_STEPS_PER_SIZE = 2e7
+
+
+def dambreak_case(n_particles: int) -> dict:
+    """A 1 x 2 m water column in a 4 x 2.5 m tank, spaced to hold about n_particles."""
+    # fluid ~ W H / dx^2, boundary ~ (L + 2 T) / dx: solve the quadratic in 1/dx
+    a, b = COLUMN_WIDTH * COLUMN_HEIGHT, TANK_LENGTH + 2 * TANK_HEIGHT
+    inv = (-b + math.sqrt(b * b + 4 * a * n_particles)) / (2 * a)
+    return {
+        "name": f"bench_{n_particles}",
+        "fluid": {"spacing": 1.0 / inv,
+                  "blocks": [{"x": [0.0, COLUMN_WIDTH], "z": [0.0, COLUMN_HEIGHT]}]},
+        "geometry": {"walls": [[[0.0, TANK_HEIGHT], [0.0, 0.0], [TANK_LENGTH, 0.0],
+                                [TANK_LENGTH, TANK_HEIGHT]]]},
+        "time": {"end": 10.0},
+    }
+
+
+def build(n_particles: int):
+    case = case_from_dict(dambreak_case(n_particles), source="bench")
+    return build_model(case, build_scene(case))
+
+
+def phase_split(model, steps: int) -> dict:
+    """Seconds per step in each phase, replaying the step's kernels one by one."""
+    S, S2, prm, n = model.S, model.S2, model.prm, model.n
+    cells = integrate = rates = 0.0
+    for _ in range(steps):
+        t0 = time.perf_counter()
+        bin_particles(S, n, prm, model._cell_of, model._cursor, model.cstart, model._order)
+        permute_carried(S, S2, model._order, n)
+        S, S2 = S2, S
+        t1 = time.perf_counter()
+        compute_rates(S, n, prm, model.cstart)
+        t2 = time.perf_counter()
+        dt = time_step(S, n, prm)
+        save_start(S, n)
+        half_step(S, n, 0.5 * dt)
+        equation_of_state(S, n, prm)
+        t3 = time.perf_counter()
+        compute_rates(S, n, prm, model.cstart)
+        t4 = time.perf_counter()
+        half_step(S, n, 0.5 * dt)
+        final_step(S, n)
+        equation_of_state(S, n, prm)
+        t5 = time.perf_counter()
+        cells += t1 - t0
+        rates += (t2 - t1) + (t4 - t3)
+        integrate += (t3 - t2) + (t5 - t4)
+    model.S, model.S2 = S, S2
+    return {"cells": cells / steps, "rates": rates / steps, "integration": integrate / steps}
+
+
+def bench_size(n_particles: int, steps: int | None = None) -> dict:
+    tracemalloc.start()
+    model = build(n_particles)
+    _, peak = tracemalloc.get_traced_memory()
+    tracemalloc.stop()
+    n = model.n
+    steps = steps or max(20, int(PARTICLE_STEPS_PER_SIZE / n))
+    model.advance(math.inf, 5)  # warm-up: compiled code loaded, caches warm
+    t0 = time.perf_counter()
+    result = model.advance(math.inf, steps)
+    wall = time.perf_counter() - t0
+    if not result.ok:
+        raise RuntimeError(f"bench scene went unstable: {result.reason}")
+    split = phase_split(model, max(5, steps // 10))
+    per_step = wall / steps
+    split["other"] = max(0.0, per_step - sum(split.values()))
+    return {"particles": n, "n_fluid": model.n_fluid, "spacing": model.physics.spacing,
+            "steps": steps, "wall_s": wall, "particle_steps_per_s": n * steps / wall,
+            "seconds_per_step": per_step,
+            "split_fraction": {k: v / per_step for k, v in split.items()},
+            "peak_bytes_per_particle": peak / n, "threads": numba.get_num_threads()}
+
+
+def time_to_first_step(cache_dir: Path) -> float:
+    """Seconds from a fresh interpreter to the end of the first step, with this numba cache."""
+    code = ("import time; t0 = time.perf_counter(); from csph_cli.bench import build; "
+            "m = build(2000); m.advance(1.0, 1); print(time.perf_counter() - t0)")
+    env = {**__import__("os").environ, "NUMBA_CACHE_DIR": str(cache_dir)}
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env,
+                         check=True)
+    return float(out.stdout.strip().splitlines()[-1])
+
+
+def run_bench(sizes, steps=None, json_file=None, echo=print, first_step=False) -> list[dict]:
+    rows = []
+    echo(f"csph bench: dam break, paper's scheme (2 rate evaluations a step), "
+         f"{numba.get_num_threads()} thread(s)")
+    echo(f"{'particles':>10} {'steps':>6} {'wall s':>8} {'p-steps/s':>10} {'cells':>6} "
+         f"{'rates':>6} {'integr':>6} {'other':>6} {'B/part':>7}")
+    for size in sizes:
+        r = bench_size(size, steps)
+        rows.append(r)
+        f = r["split_fraction"]
+        echo(f"{r['particles']:>10} {r['steps']:>6} {r['wall_s']:>8.2f} "
+             f"{r['particle_steps_per_s']:>10.3g} {f['cells']:>6.1%} {f['rates']:>6.1%} "
+             f"{f['integration']:>6.1%} {f['other']:>6.1%} {r['peak_bytes_per_particle']:>7.0f}")
+    report = {"threads": numba.get_num_threads(), "sizes": rows}
+    if first_step:
+        import tempfile
+
+        with tempfile.TemporaryDirectory() as tmp:
+            cold = time_to_first_step(Path(tmp))
+            cached = time_to_first_step(Path(tmp))
+        report["first_step_s"] = {"cold": cold, "cached": cached}
+        echo(f"time to first step: {cold:.1f} s cold (compiling), {cached:.1f} s cached")
+    if json_file:
+        Path(json_file).write_text(json.dumps(report, indent=2))
+    return rows

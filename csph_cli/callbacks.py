@@ -1,0 +1,111 @@
+"""Things a Simulation does on schedule: frames, gauges, progress."""
+
+import math
+import time
+
+from .model.model import Model
+from .output import FrameWriter, GaugeWriter
+
+
+class FrameOutput:
+    """A VTU frame of all particles every `interval` seconds of simulated time."""
+
+    def __init__(self, writer: FrameWriter, interval: float):
+        self.writer = writer
+        self.interval = interval
+
+    def __call__(self, sim) -> None:
+        write_frame(self.writer, sim.model)
+
+    def finalize(self, sim) -> None:
+        self.writer.close()
+
+
+def write_frame(writer: FrameWriter, model: Model):
+    p = model.particles()
+    return writer.write(model.t, p["x"], p["z"], p["u"], p["w"], p["pressure"], p["density"],
+                        p["id"], p["kind"])
+
+
+class GaugeOutput:
+    """Samples every gauge each `interval`; the file is rewritten every `flush_wall` seconds."""
+
+    def __init__(self, writer: GaugeWriter, gauges: list[dict], model: Model, interval: float,
+                 still_level: float, scan_from: list[float], z_top: float, scan_step: float,
+                 flush_wall: float = 5.0):
+        self.writer = writer
+        self.gauges = gauges
+        self.interval = interval
+        self.still = still_level
+        zs = [scan_from[k] if g["kind"] == "surface" else g["z"] for k, g in enumerate(gauges)]
+        self.sample = model.gauge_sampler([g["x"] for g in gauges], zs,
+                                          [g["kind"] for g in gauges], z_top, scan_step)
+        self.flush_wall = flush_wall
+        self._last_flush = time.perf_counter()
+
+    def __call__(self, sim) -> None:
+        raw = self.sample()
+        values = {}
+        for k, g in enumerate(self.gauges):
+            name, kind = g["name"], g["kind"]
+            if kind == "surface":
+                values[name] = raw[k, 0] - self.still
+            elif kind == "velocity":
+                values[name + "_u"], values[name + "_w"] = raw[k, 0], raw[k, 1]
+            else:
+                values[name + "_p"] = raw[k, 0]
+        self.writer.append(sim.model.t, values)
+        if time.perf_counter() - self._last_flush > self.flush_wall:
+            self.flush()
+
+    def flush(self) -> None:
+        self.writer.flush()
+        self._last_flush = time.perf_counter()
+
+    def finalize(self, sim) -> None:
+        self.writer.close()
+
+
+class Progress:
+    """A live line: simulated time, dt, steps per second and the time still to go."""
+
+    interval = None
+
+    def __init__(self, stop_time: float, console=None, enabled: bool = True,
+                 min_wall: float = 0.5):
+        self.stop_time = stop_time
+        self.enabled = enabled
+        self.min_wall = min_wall
+        self._last = -math.inf
+        self._bar = None
+        if enabled:
+            from rich.progress import BarColumn, Progress, TextColumn
+
+            self._bar = Progress(TextColumn("[bold]{task.description}"), BarColumn(),
+                                 TextColumn("{task.fields[info]}"), console=console,
+                                 transient=False)
+            self._task = self._bar.add_task("run", total=stop_time, info="")
+            self._bar.start()
+
+    def __call__(self, sim) -> None:
+        now = time.perf_counter()
+        if not self.enabled or now - self._last < self.min_wall:
+            return
+        self._last = now
+        self._bar.update(self._task, completed=sim.model.t, info=self.info(sim))
+
+    @staticmethod
+    def info(sim) -> str:
+        m = sim.model
+        rate = m.step / sim.wall_time if sim.wall_time > 0 else 0.0
+        chunk = sim.last_chunk
+        dt = chunk.dt_smallest if chunk is not None else float("nan")
+        eta = (sim.stop_time - m.t) * sim.wall_time / m.t if m.t > 0 else float("nan")
+        return (f"t {m.t:.3f}/{sim.stop_time:g} s  dt {dt:.2e} s  {rate:,.0f} steps/s  "
+                f"ETA {eta:,.0f} s")
+
+    def finalize(self, sim) -> None:
+        if self._bar is not None:
+            self._bar.update(self._task, completed=sim.model.t, info=self.info(sim))
+            self._bar.stop()
+

@@ -1,0 +1,242 @@
+"""Pydantic v2 models of a case file (lengths in metres, times in seconds, z up, bed at z = 0).
+
+Every model forbids unknown keys. Numbers and strings are strict: a YAML string "0.02" or a bool
+is never taken as a number (an int is fine where a float is expected). Cross-field checks raise
+``PydanticCustomError("case", ...)`` whose context may hold ``key`` (the offending sub-key),
+``got`` (the value to show) and ``allowed``; the loader turns them into one-line messages.
+Geometric checks (fluid inside the walls, ...) belong to another layer, not here.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from typing import Annotated, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, Strict, field_validator, model_validator
+from pydantic_core import PydanticCustomError
+
+# Strict scalar types; ints are still accepted for floats by pydantic's strict float.
+Num = Annotated[float, Strict()]
+Pos = Annotated[float, Strict(), Field(gt=0)]
+NonNeg = Annotated[float, Strict(), Field(ge=0)]
+Int = Annotated[int, Strict()]
+Str = Annotated[str, Strict()]
+# YAML gives pairs and points as lists, so they are lists with a fixed length (not tuples).
+Pair = Annotated[list[Num], Field(min_length=2, max_length=2)]
+Point = Annotated[list[Num], Field(min_length=2, max_length=2)]
+Polyline = Annotated[list[Point], Field(min_length=2)]
+
+_NAME_RE = re.compile(r"[A-Za-z0-9._-]+")
+_GAUGE_NAME_RE = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
+SLOPE_ALLOWED = (
+    "'vertical', 'a:b' (horizontal:vertical, a and b > 0) "
+    "or a face angle in degrees, 0 < angle <= 90"
+)
+
+
+def _fail(msg: str, **ctx: object) -> PydanticCustomError:
+    """A schema error; ctx keys: key (sub-key appended to the location), got, allowed."""
+    return PydanticCustomError("case", msg, ctx)
+
+
+class _Model(BaseModel):
+    # Lax at model level so tuples / model instances from code still work; scalars are strict.
+    model_config = ConfigDict(extra="forbid", allow_inf_nan=False)
+
+
+class Block(_Model):
+    x: Pair
+    z: Pair
+
+    @model_validator(mode="after")
+    def _ordered(self) -> Block:
+        for key in ("x", "z"):
+            lo, hi = getattr(self, key)
+            if not lo < hi:
+                raise _fail("must be [lo, hi] with lo < hi", key=key, got=[lo, hi])
+        return self
+
+
+class Fluid(_Model):
+    spacing: Pos
+    depth: Pos | None = None
+    blocks: list[Block] = []
+    density: Pos = 1000.0
+
+    @model_validator(mode="after")
+    def _has_water(self) -> Fluid:
+        if self.depth is None and not self.blocks:
+            raise _fail("needs depth or blocks (or both)", allowed="depth: <level>, blocks: [...]")
+        return self
+
+
+class Wavemaker(_Model):
+    type: Literal["flap", "piston"]
+    x: Num
+    hinge_z: NonNeg = 0.0
+    top_z: Num
+    period: Pos
+    height: Pos | None = None
+    stroke: Pos | None = None
+    ramp: NonNeg | None = None  # None -> 2 * period, filled in below so resolved cases show it
+
+    @model_validator(mode="after")
+    def _check(self) -> Wavemaker:
+        if self.type == "piston" and self.hinge_z != 0:
+            raise _fail("only used by flap wavemakers", key="hinge_z", got=self.hinge_z,
+                        allowed="0 or left out for a piston")
+        if not self.top_z > self.hinge_z:
+            raise _fail("must be > hinge_z", key="top_z", got=self.top_z,
+                        allowed=f"> {self.hinge_z:g}")
+        if (self.height is None) == (self.stroke is None):
+            raise _fail("exactly one of height or stroke must be given",
+                        got={"height": self.height, "stroke": self.stroke})
+        if self.ramp is None:
+            self.ramp = 2.0 * self.period
+        return self
+
+
+def _ratio(text: str) -> tuple[float, float] | None:
+    """Parse 'a:b' (horizontal:vertical) with finite a, b > 0; None if it is not that."""
+    parts = text.split(":")
+    if len(parts) != 2:
+        return None
+    try:
+        a, b = float(parts[0]), float(parts[1])
+    except ValueError:
+        return None
+    if not (math.isfinite(a) and math.isfinite(b) and a > 0 and b > 0):
+        return None
+    return a, b
+
+
+class Breakwater(_Model):
+    toe_x: Num
+    slope: str | float = "vertical"  # kept as the user wrote it, so it dumps back the same
+    crest_z: Pos
+
+    @field_validator("slope", mode="plain")
+    @classmethod
+    def _check_slope(cls, v: object) -> str | float:
+        # Plain validator: one clear error instead of pydantic's per-union-member errors.
+        if isinstance(v, (int, float)) and not isinstance(v, bool):
+            if math.isfinite(v) and 0 < v <= 90:
+                return float(v)
+        elif isinstance(v, str):
+            s = v.strip()
+            if s == "vertical" or _ratio(s) is not None:
+                return s
+        raise _fail("not a valid slope", got=v, allowed=SLOPE_ALLOWED)
+
+    @property
+    def face_angle_deg(self) -> float:
+        """Angle of the seaward face from the horizontal, degrees (90 = vertical)."""
+        if isinstance(self.slope, str):
+            if self.slope == "vertical":
+                return 90.0
+            a, b = _ratio(self.slope)  # validated above
+            return math.degrees(math.atan2(b, a))
+        return float(self.slope)
+
+
+class Geometry(_Model):
+    walls: Annotated[list[Polyline], Field(min_length=1)]
+    wavemaker: Wavemaker | None = None
+    breakwater: Breakwater | None = None
+
+
+class LennardJones(_Model):
+    n1: Int = 12
+    n2: Annotated[int, Strict(), Field(gt=0)] = 4
+    D: Pos | None = None
+
+    @model_validator(mode="after")
+    def _order(self) -> LennardJones:
+        if not self.n1 > self.n2:
+            raise _fail("must be > n2", key="n1", got=self.n1, allowed=f"> {self.n2}")
+        return self
+
+
+class SPH(_Model):
+    h_factor: Annotated[float, Strict(), Field(ge=0.5, le=3)] = 1.3
+    sound_speed_factor: Pos = 12.0
+    gamma: Pos = 7.0
+    alpha: NonNeg = 0.01
+    beta: NonNeg = 0.0
+    xsph: Annotated[float, Strict(), Field(ge=0, le=1)] = 0.5
+    shepard_every: Annotated[int, Strict(), Field(ge=0)] = 30  # 0 = off
+    lj: LennardJones = Field(default_factory=LennardJones)
+    cfl: Annotated[float, Strict(), Field(gt=0, le=1)] = 0.3
+
+
+class Time(_Model):
+    end: Pos
+
+
+class Output(_Model):
+    dir: Str | None = None  # None means runs/<name>; resolved by the runner, not here
+    frames_every: NonNeg = 0.0  # 0 = no frames
+
+
+class Gauge(_Model):
+    name: Str
+    kind: Literal["surface", "velocity", "pressure"]
+    x: Num
+    z: Num | None = None
+
+    @field_validator("name")
+    @classmethod
+    def _identifier(cls, v: str) -> str:
+        if not _GAUGE_NAME_RE.fullmatch(v):
+            raise _fail("not a valid gauge name", got=v,
+                        allowed="letters, digits, underscore; not starting with a digit")
+        return v
+
+    @model_validator(mode="after")
+    def _z_per_kind(self) -> Gauge:
+        if self.kind == "surface" and self.z is not None:
+            raise _fail("not used by surface gauges", key="z", got=self.z, allowed="x only")
+        if self.kind != "surface" and self.z is None:
+            raise _fail(f"required for {self.kind} gauges", key="z")
+        return self
+
+
+class Gauges(_Model):
+    every: Pos = 0.01
+    points: Annotated[list[Gauge], Field(min_length=1)]
+
+    @model_validator(mode="after")
+    def _unique(self) -> Gauges:
+        seen: set[str] = set()
+        for i, g in enumerate(self.points):
+            if g.name in seen:
+                raise _fail("duplicate gauge name", key=f"points.{i}.name", got=g.name,
+                            allowed="unique names")
+            seen.add(g.name)
+        return self
+
+
+class Case(_Model):
+    name: Str
+    gravity: Pos = 9.81
+    fluid: Fluid
+    geometry: Geometry
+    sph: SPH = Field(default_factory=SPH)
+    time: Time
+    output: Output = Field(default_factory=Output)
+    gauges: Gauges | None = None
+
+    @field_validator("name")
+    @classmethod
+    def _folder_name(cls, v: str) -> str:
+        if not _NAME_RE.fullmatch(v) or v in (".", ".."):
+            raise _fail("not usable as a folder name", got=v,
+                        allowed="letters, digits, - _ . (not empty, not '.' or '..')")
+        return v
+
+    @field_validator("sph", "output", mode="before")
+    @classmethod
+    def _empty_section(cls, v: object) -> object:
+        # A section whose keys are all commented out reads as None: treat it as empty.
+        return {} if v is None else v

@@ -1,0 +1,117 @@
+"""The command line: csph run | check | bench."""
+
+import sys
+from pathlib import Path
+
+import typer
+from rich.console import Console
+
+from .case import CaseError, load_case, resolved_yaml
+from .scene import SceneError, build_scene
+
+app = typer.Typer(add_completion=False, no_args_is_help=True,
+                  help="csph: 2D weakly compressible SPH for wave flumes.")
+err = Console(stderr=True)
+ThreadsOption = typer.Option(None, "--threads", help="CPU threads (default: all cores)")
+
+
+def _threads(n: int | None) -> None:
+    import numba
+
+    if n is not None:
+        if not 1 <= n <= numba.config.NUMBA_NUM_THREADS:
+            _fail(f"--threads: {n} is not available; allowed: 1 to "
+                  f"{numba.config.NUMBA_NUM_THREADS}")
+        numba.set_num_threads(n)
+
+
+def _fail(message: str, code: int = 2):
+    err.print(f"[bold red]error:[/] {message}", highlight=False, soft_wrap=True)
+    raise typer.Exit(code)
+
+
+def _load(case_file: Path, spacing: float | None, end: float | None, out: Path | None):
+    overrides = {}
+    if spacing is not None:
+        overrides["fluid.spacing"] = spacing
+    if end is not None:
+        overrides["time.end"] = end
+    if out is not None:
+        overrides["output.dir"] = str(out)
+    try:
+        case = load_case(case_file, overrides)
+        scene = build_scene(case)
+    except (CaseError, SceneError) as exc:
+        _fail(str(exc) if isinstance(exc, CaseError) else f"{case_file}: {exc}")
+    return case, scene
+
+
+@app.command()
+def run(case_file: Path = typer.Argument(..., help="YAML case file"),
+        out: Path = typer.Option(None, "--out", help="output folder (default runs/<name>)"),
+        spacing: float = typer.Option(None, "--spacing", help="override fluid.spacing"),
+        end: float = typer.Option(None, "--end", help="override time.end"),
+        threads: int = ThreadsOption,
+        quiet: bool = typer.Option(False, "--quiet", help="no progress line")):
+    """Run a case: VTU frames, NetCDF gauges, summary.json, case.yaml."""
+    _threads(threads)
+    case, _ = _load(case_file, spacing, end, out)
+    from .runner import run_case
+
+    result = run_case(case, progress=not quiet and sys.stderr.isatty(), console=err)
+    s = result.summary
+    line = (f"{case.name}: {s['status']} at t = {s['t_end']:.4g} s, {s['steps']} steps, "
+            f"{s['n_fluid']} fluid + {s['n_boundary']} boundary particles, "
+            f"{s['wall_time_s']:.1f} s wall, {s['particle_steps_per_s']:.3g} particle-steps/s "
+            f"-> {result.out_dir}")
+    if s["status"] == "ok":
+        typer.echo(line)
+    else:
+        err.print(line, highlight=False, soft_wrap=True)
+        if s.get("diagnosis"):
+            err.print(f"diagnosis: {s['diagnosis']}", highlight=False, soft_wrap=True)
+    raise typer.Exit(result.exit_code)
+
+
+@app.command()
+def check(case_file: Path = typer.Argument(..., help="YAML case file"),
+          spacing: float = typer.Option(None, "--spacing", help="override fluid.spacing"),
+          end: float = typer.Option(None, "--end", help="override time.end")):
+    """Validate a case and estimate its cost, without running it."""
+    from .checks import estimate, warnings
+
+    case, scene = _load(case_file, spacing, end, None)
+    typer.echo(resolved_yaml(case))
+    e = estimate(case, scene)
+    typer.echo(f"# particles: {e['n_fluid']} fluid + {e['n_boundary']} boundary = "
+               f"{e['n_total']}")
+    typer.echo(f"# h {e['h']:.4g} m, c_s {e['sound_speed']:.4g} m/s, LJ D {e['lj_D']:.4g} m2/s2"
+               + (f", paddle stroke {e['paddle_stroke']:.4g} m" if e["paddle_stroke"] else ""))
+    typer.echo(f"# time step about {e['dt_estimate_s']:.3g} s, about {e['steps_estimate']:,} "
+               f"steps, {e['particle_steps_estimate']:.3g} particle-steps, memory about "
+               f"{e['memory_bytes'] / 2**20:.1f} MiB")
+    for w in warnings(case, scene):
+        err.print(f"[yellow]warning:[/] {w}", highlight=False, soft_wrap=True)
+
+
+@app.command()
+def bench(threads: int = ThreadsOption,
+          sizes: str = typer.Option("10000,40000,160000", "--sizes",
+                                    help="particle counts, comma separated"),
+          steps: int = typer.Option(None, "--steps", help="timed steps per size"),
+          json_file: Path = typer.Option(None, "--json", help="write the results here")):
+    """Particle-steps per second on a fixed dam-break scene."""
+    from .bench import run_bench
+
+    try:
+        counts = [int(float(s)) for s in sizes.split(",") if s.strip()]
+    except ValueError:
+        _fail(f"--sizes: {sizes!r} is not a list of particle counts; allowed: e.g. 10000,40000")
+    if not counts or min(counts) < 100:
+        _fail(f"--sizes: {sizes!r}; allowed: particle counts of 100 or more")
+    _threads(threads)
+    run_bench(counts, steps=steps, json_file=json_file, echo=typer.echo)
+
+
+if __name__ == "__main__":
+    app()

@@ -1,0 +1,1 @@
+"""numba physics: the paper's terms, one function each, over structure-of-arrays float64."""

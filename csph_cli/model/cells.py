@@ -1,0 +1,62 @@
+"""Cell-linked list by counting sort, and the reordering of particles by cell.
+
+Cells are square, of side >= 2h (the kernel support), numbered row by row: c = iz * ncx + ix.
+After `sort_by_cell`, the particles of cell c are the contiguous index range
+cstart[c] .. cstart[c + 1] - 1, so the three cells ix-1..ix+1 of one row are one range too.
+Retired particles go to a last, virtual cell (index ncx * ncz) that nobody searches.
+"""
+
+from .jit import kernel, parallel, prange, serial
+from .params import CELL, NCX, NCZ, XMIN, ZMIN
+from .state import KIND, N_CARRIED, RETIRED, X, Z
+
+
+@kernel
+def cell_coords(x, z, prm):
+    """The (ix, iz) of the cell holding (x, z), clamped to the grid."""
+    ncx, ncz = int(prm[NCX]), int(prm[NCZ])
+    ix = int((x - prm[XMIN]) / prm[CELL])
+    iz = int((z - prm[ZMIN]) / prm[CELL])
+    ix = min(max(ix, 0), ncx - 1)
+    iz = min(max(iz, 0), ncz - 1)
+    return ix, iz
+
+
+@serial
+def bin_particles(S, n, prm, cell_of, cursor, cstart, order):
+    """Counting sort: order[k] is the k-th particle by cell; cstart holds the cell ranges."""
+    ncx = int(prm[NCX])
+    ncells = ncx * int(prm[NCZ])
+    cursor[:] = 0
+    for i in range(n):
+        if S[KIND, i] == RETIRED:
+            c = ncells
+        else:
+            ix, iz = cell_coords(S[X, i], S[Z, i], prm)
+            c = iz * ncx + ix
+        cell_of[i] = c
+        cursor[c] += 1
+    cstart[0] = 0
+    for c in range(ncells + 1):
+        cstart[c + 1] = cstart[c] + cursor[c]
+        cursor[c] = cstart[c]
+    for i in range(n):
+        c = cell_of[i]
+        order[cursor[c]] = i
+        cursor[c] += 1
+
+
+@parallel
+def permute_carried(S, S2, order, n):
+    """S2[:, k] = S[:, order[k]] for the rows a particle carries (positions, ids, ...)."""
+    for k in prange(n):
+        src = order[k]
+        for f in range(N_CARRIED):
+            S2[f, k] = S[f, src]
+
+
+def sort_by_cell(S, S2, prm, cell_of, cursor, cstart, order):
+    """Bin, then permute S into S2; the caller swaps the two. Python wrapper for tests."""
+    n = S.shape[1]
+    bin_particles(S, n, prm, cell_of, cursor, cstart, order)
+    permute_carried(S, S2, order, n)

@@ -1,0 +1,39 @@
+"""Tait equation of state, eq. (9), and the sound speed it implies."""
+
+from .jit import kernel, parallel, prange
+from .params import B_TAIT, C_REF, GAMMA, RHO_REF
+from .state import FLUID, KIND, RHO, C, P
+
+
+def tait_b(rho_ref: float, c_ref: float, gamma: float) -> float:
+    """B = rho0 c_s^2 / gamma of eq. (9)."""
+    return rho_ref * c_ref * c_ref / gamma
+
+
+@kernel
+def tait_pressure(rho, rho_ref, b, gamma):
+    """Eq. (9): p = B [(rho / rho0)^gamma - 1]."""
+    return b * ((rho / rho_ref) ** gamma - 1.0)
+
+
+@kernel
+def tait_sound_speed(rho, rho_ref, c_ref, gamma):
+    """c = sqrt(dp/drho) of eq. (9) = c_s (rho / rho0)^((gamma - 1) / 2)."""
+    return c_ref * (rho / rho_ref) ** (0.5 * (gamma - 1.0))
+
+
+def tait_density(p, rho_ref: float, b: float, gamma: float):
+    """Eq. (9) inverted: the density that gives pressure p (hydrostatic start)."""
+    return rho_ref * (1.0 + p / b) ** (1.0 / gamma)
+
+
+@parallel
+def equation_of_state(S, n, prm):
+    """Eq. (9) and (14), (17): pressure and sound speed of every fluid particle from its density."""
+    rho_ref, b, gamma, c_ref = prm[RHO_REF], prm[B_TAIT], prm[GAMMA], prm[C_REF]
+    for i in prange(n):
+        if S[KIND, i] == FLUID:
+            S[P, i] = tait_pressure(S[RHO, i], rho_ref, b, gamma)
+            S[C, i] = tait_sound_speed(S[RHO, i], rho_ref, c_ref, gamma)
+
+

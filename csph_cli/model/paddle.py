@@ -1,0 +1,66 @@
+"""Prescribed wavemaker motion: a flap hinged at (x0, hinge_z) or a piston.
+
+The paddle's horizontal excursion at the still-water level is X(t) = ramp(t) (S/2) sin(omega t),
+with ramp(t) = (1 - cos(pi t / t_ramp)) / 2 for t < t_ramp, else 1 (a smooth start). A flap turns
+by theta(t) = asin(X(t) / arm), arm = d - hinge_z, so that its point at the still-water level moves
+by exactly X(t); a piston translates by X(t).
+"""
+
+import math
+
+from .jit import kernel, parallel, prange
+from .params import (
+    PAD_AMP,
+    PAD_ARM,
+    PAD_HZ,
+    PAD_OMEGA,
+    PAD_RAMP,
+    PAD_TYPE,
+    PAD_X,
+    PADDLE_FLAP,
+    PADDLE_PISTON,
+)
+from .state import KIND, PADDLE, XR, ZR, U, W, X, Z
+
+
+@kernel
+def paddle_excursion(t, amp, omega, t_ramp):
+    """X(t) and dX/dt at the still-water level, with the smooth start-up ramp."""
+    s, ds = math.sin(omega * t), omega * math.cos(omega * t)
+    if t_ramp > 0.0 and t < t_ramp:
+        g = 0.5 * (1.0 - math.cos(math.pi * t / t_ramp))
+        dg = 0.5 * math.pi / t_ramp * math.sin(math.pi * t / t_ramp)
+        return amp * g * s, amp * (dg * s + g * ds)
+    return amp * s, amp * ds
+
+
+@kernel
+def flap_angle(t, amp, omega, t_ramp, arm):
+    """theta(t) and dtheta/dt of the flap (positive: top towards the fluid, +x)."""
+    ex, dex = paddle_excursion(t, amp, omega, t_ramp)
+    theta = math.asin(ex / arm)
+    return theta, dex / (arm * math.cos(theta))
+
+
+@parallel
+def move_paddle(S, n, prm, t):
+    """Place the paddle particles at time t and give them the paddle's velocity."""
+    kind = int(prm[PAD_TYPE])
+    amp, omega, t_ramp = prm[PAD_AMP], prm[PAD_OMEGA], prm[PAD_RAMP]
+    if kind == PADDLE_FLAP:
+        theta, dtheta = flap_angle(t, amp, omega, t_ramp, prm[PAD_ARM])
+        ct, st = math.cos(theta), math.sin(theta)
+        hx, hz = prm[PAD_X], prm[PAD_HZ]
+        for i in prange(n):
+            if S[KIND, i] == PADDLE:
+                # clockwise rotation of the rest offset (rx, rz) about the hinge
+                rx, rz = S[XR, i] - hx, S[ZR, i] - hz
+                ox, oz = rx * ct + rz * st, -rx * st + rz * ct
+                S[X, i], S[Z, i] = hx + ox, hz + oz
+                S[U, i], S[W, i] = dtheta * oz, -dtheta * ox
+    elif kind == PADDLE_PISTON:
+        ex, dex = paddle_excursion(t, amp, omega, t_ramp)
+        for i in prange(n):
+            if S[KIND, i] == PADDLE:
+                S[X, i], S[Z, i] = S[XR, i] + ex, S[ZR, i]
+                S[U, i], S[W, i] = dex, 0.0

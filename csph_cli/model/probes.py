@@ -1,0 +1,89 @@
+"""SPH interpolation at fixed points, for gauges: Shepard-normalised fluid sums."""
+
+import math
+
+import numpy as np
+
+from .cells import cell_coords
+from .jit import parallel, prange, serial
+from .kernel import cubic_w
+from .params import NCX, SIGMA, H
+from .state import FLUID, KIND, MASS, RHO, P, U, W, X, Z
+
+
+@serial
+def interpolate_at(S, prm, cstart, xp, zp):
+    """Kernel sum sum_b V_b W and Shepard averages of u, w, p at (xp, zp) over fluid b."""
+    h, sigma = prm[H], prm[SIGMA]
+    ncx = int(prm[NCX])
+    nrows = cstart.shape[0] - 2
+    support2 = 4.0 * h * h
+    wsum = 0.0
+    us = 0.0
+    ws = 0.0
+    ps = 0.0
+    ix, iz = cell_coords(xp, zp, prm)
+    for jz in range(iz - 1, iz + 2):
+        row = jz * ncx
+        if jz < 0 or row >= nrows:
+            continue
+        first = cstart[row + max(ix - 1, 0)]
+        last = cstart[row + min(ix + 1, ncx - 1) + 1]
+        for b in range(first, last):
+            if S[KIND, b] != FLUID:
+                continue
+            dx = xp - S[X, b]
+            dz = zp - S[Z, b]
+            r2 = dx * dx + dz * dz
+            if r2 >= support2:
+                continue
+            vw = S[MASS, b] / S[RHO, b] * cubic_w(math.sqrt(r2) / h, sigma)
+            wsum += vw
+            us += vw * S[U, b]
+            ws += vw * S[W, b]
+            ps += vw * S[P, b]
+    if wsum <= 0.0:
+        return 0.0, math.nan, math.nan, math.nan
+    return wsum, us / wsum, ws / wsum, ps / wsum
+
+
+@serial
+def surface_level(S, prm, cstart, xp, z_lo, z_hi, dz):
+    """Free surface above (xp, z_lo): the first height where the kernel sum falls below 1/2.
+
+    Scans upward in steps dz from z_lo (just above the bed) and interpolates linearly between
+    the last wet and first dry sample; NaN if the column is dry at z_lo.
+    """
+    prev_z = z_lo
+    prev_w, _, _, _ = interpolate_at(S, prm, cstart, xp, z_lo)
+    if prev_w < 0.5:
+        return math.nan
+    z = z_lo + dz
+    while z <= z_hi:
+        wz, _, _, _ = interpolate_at(S, prm, cstart, xp, z)
+        if wz < 0.5:
+            return prev_z + (prev_w - 0.5) / (prev_w - wz) * (z - prev_z)
+        prev_z, prev_w = z, wz
+        z += dz
+    return z_hi
+
+
+@parallel
+def sample_points(S, prm, cstart, xs, zs, kinds, z_hi, dz, out):
+    """All gauges at once into out (n_gauges, 2): kind 0 surface level (scanned up from zs),
+    1 velocity (u, w at zs), 2 pressure (p at zs)."""
+    for g in prange(xs.shape[0]):
+        if kinds[g] == 0:
+            out[g, 0] = surface_level(S, prm, cstart, xs[g], zs[g], z_hi, dz)
+            out[g, 1] = math.nan
+        else:
+            wsum, u, w, p = interpolate_at(S, prm, cstart, xs[g], zs[g])
+            if kinds[g] == 1:
+                out[g, 0], out[g, 1] = u, w
+            else:
+                out[g, 0], out[g, 1] = p, math.nan
+
+
+def gauge_buffer(n_gauges: int) -> np.ndarray:
+    """Preallocated output of `sample_points`."""
+    return np.zeros((n_gauges, 2), dtype=np.float64)

@@ -1,0 +1,92 @@
+"""One fused gather per fluid particle: eqs. (3), (4)-(7), (10), (11) and the time-step bound."""
+
+import math
+
+from .cells import cell_coords
+from .jit import parallel, prange
+from .kernel import cubic_grad_factor, cubic_w
+from .params import ALPHA, BETA, ETA2, GX, GZ, LJ_D, LJ_N1, LJ_N2, LJ_R0, NCX, SIGMA, XSPH, H
+from .state import AX, AZ, DRHO, DTB, FLUID, KIND, MASS, RETIRED, RHO, VX, VZ, C, P, U, W, X, Z
+from .terms import (
+    artificial_viscosity,
+    continuity_term,
+    lennard_jones_factor,
+    momentum_factor,
+    viscous_signal,
+    xsph_term,
+)
+
+
+@parallel
+def compute_rates(S, n, prm, cstart):
+    """Rates D (3), F (4) with (5)-(7), (10) and gravity, U (11) of every fluid particle.
+
+    Writes rows DRHO, AX, AZ, VX, VZ and DTB, the particle's bound on dt before the CFL factor:
+    min(sqrt(h / |F_a|), h / (c_a + max_b |h u_ab . r_ab / (r_ab^2 + eta^2)|)).
+    A gather: each particle writes only its own rows, so the parallel loop has no races.
+    """
+    h, sigma, eta2 = prm[H], prm[SIGMA], prm[ETA2]
+    alpha, beta, eps = prm[ALPHA], prm[BETA], prm[XSPH]
+    lj_d, r0, n1, n2 = prm[LJ_D], prm[LJ_R0], prm[LJ_N1], prm[LJ_N2]
+    gx, gz = prm[GX], prm[GZ]
+    ncx = int(prm[NCX])
+    nrows = cstart.shape[0] - 2
+    support2 = 4.0 * h * h
+    for a in prange(n):
+        if S[KIND, a] != FLUID:
+            continue
+        xa, za, ua, wa = S[X, a], S[Z, a], S[U, a], S[W, a]
+        rho_a, p_a, c_a = S[RHO, a], S[P, a], S[C, a]
+        drho = 0.0
+        ax = 0.0
+        az = 0.0
+        vx = 0.0
+        vz = 0.0
+        vsig = 0.0
+        ix, iz = cell_coords(xa, za, prm)
+        for jz in range(iz - 1, iz + 2):
+            row = jz * ncx
+            if jz < 0 or row >= nrows:
+                continue
+            first = cstart[row + max(ix - 1, 0)]
+            last = cstart[row + min(ix + 1, ncx - 1) + 1]
+            for b in range(first, last):
+                dx = xa - S[X, b]
+                dz = za - S[Z, b]
+                r2 = dx * dx + dz * dz
+                if r2 >= support2 or b == a:
+                    continue
+                kind_b = S[KIND, b]
+                if kind_b == FLUID:
+                    r = math.sqrt(r2)
+                    q = r / h
+                    grad_f = cubic_grad_factor(q, r, h, sigma)
+                    m_b, rho_b = S[MASS, b], S[RHO, b]
+                    du = ua - S[U, b]
+                    dw = wa - S[W, b]
+                    vdotr = du * dx + dw * dz
+                    rho_bar = 0.5 * (rho_a + rho_b)
+                    pi_ab = artificial_viscosity(vdotr, r2, h, eta2, rho_bar,
+                                                 0.5 * (c_a + S[C, b]), alpha, beta)
+                    drho += continuity_term(m_b, grad_f, du, dw, dx, dz)
+                    s = momentum_factor(m_b, p_a, rho_a, S[P, b], rho_b, pi_ab, grad_f)
+                    ax += s * dx
+                    az += s * dz
+                    w_ab = cubic_w(q, sigma)
+                    vx += xsph_term(m_b, rho_bar, -du, w_ab)
+                    vz += xsph_term(m_b, rho_bar, -dw, w_ab)
+                    vsig = max(vsig, viscous_signal(vdotr, r2, h, eta2))
+                elif kind_b != RETIRED:
+                    f = lennard_jones_factor(r2, r0, lj_d, n1, n2)
+                    ax += f * dx
+                    az += f * dz
+        ax += gx
+        az += gz
+        S[DRHO, a] = drho
+        S[AX, a] = ax
+        S[AZ, a] = az
+        S[VX, a] = ua + eps * vx
+        S[VZ, a] = wa + eps * vz
+        fmag = math.sqrt(ax * ax + az * az)
+        dt_force = math.sqrt(h / fmag) if fmag > 0.0 else math.inf
+        S[DTB, a] = min(dt_force, h / (c_a + vsig))

@@ -1,0 +1,28 @@
+"""Particle state: one float64 array of shape (NFIELDS, N), a row per field (structure of arrays).
+
+Rows are addressed by the integer constants below, so a kernel takes one array instead of
+thirty; each row is contiguous. Rows up to `N_CARRIED` travel with a particle when the arrays are
+reordered by cell; the rest are scratch (rates, the values at the start of a step), rewritten
+every step.
+"""
+
+import numpy as np
+
+# kinds (stored as float64 in the KIND row, exact small integers)
+FLUID = 0
+FIXED = 1
+PADDLE = 2
+RETIRED = 3
+
+# carried rows
+X, Z, U, W, RHO, P, MASS, KIND, ID, C, XR, ZR = range(12)
+N_CARRIED = 12
+# scratch rows: values at time n, rates, per-particle time-step bound
+X0, Z0, U0, W0, RHO0 = range(12, 17)
+DRHO, AX, AZ, VX, VZ, DTB = range(17, 23)
+NFIELDS = 23
+
+
+def new_state(n: int) -> np.ndarray:
+    """An (NFIELDS, n) state, zeroed."""
+    return np.zeros((NFIELDS, n), dtype=np.float64)

@@ -1,0 +1,120 @@
+"""One run of a case, end to end: scene, model, outputs, time loop, summary."""
+
+import json
+import os
+import signal
+import time
+from contextlib import contextmanager
+from dataclasses import dataclass
+from pathlib import Path
+
+import numba
+
+from . import __version__
+from .assemble import build_model
+from .callbacks import FrameOutput, GaugeOutput, Progress, write_frame
+from .case import Case, resolved_yaml
+from .model.model import Model
+from .output import FrameWriter, GaugeWriter, write_json, write_text
+from .scene import Scene, build_scene
+from .simulation import Interrupted, Simulation
+
+# exit codes of `csph run` (also in the README)
+EXIT_OK, EXIT_BAD_CASE, EXIT_UNSTABLE, EXIT_INTERRUPTED = 0, 2, 3, 130
+
+
+@dataclass
+class RunResult:
+    summary: dict
+    out_dir: Path
+    model: Model
+    scene: Scene
+
+    @property
+    def exit_code(self) -> int:
+        status = self.summary["status"]
+        if status == "ok":
+            return EXIT_OK
+        return EXIT_INTERRUPTED if status == "interrupted" else EXIT_UNSTABLE
+
+
+def output_dir(case: Case) -> Path:
+    return Path(case.output.dir) if case.output.dir else Path("runs") / case.name
+
+
+def gauge_specs(case: Case) -> list[dict]:
+    if case.gauges is None:
+        return []
+    return [{"name": g.name, "kind": g.kind, "x": g.x, "z": g.z} for g in case.gauges.points]
+
+
+@contextmanager
+def sigterm_as_interrupt():
+    """SIGTERM ends a run as cleanly as Ctrl-C does."""
+    def handler(signum, frame):
+        raise Interrupted()
+
+    try:
+        previous = signal.signal(signal.SIGTERM, handler)
+    except ValueError:  # not the main thread
+        yield
+        return
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+
+
+def run_case(case: Case, out_dir: Path | None = None, progress: bool = True,
+             console=None) -> RunResult:
+    """Build and run a case; writes only the outputs the case asks for, plus summary and case."""
+    out = Path(out_dir) if out_dir else output_dir(case)
+    scene = build_scene(case)
+    model = build_model(case, scene)
+    out.mkdir(parents=True, exist_ok=True)
+    case_text = resolved_yaml(case)
+    write_text(out / "case.yaml", case_text)
+
+    callbacks = []
+    frames = None
+    if case.output.frames_every > 0:
+        frames = FrameWriter(out)
+        callbacks.append(FrameOutput(frames, case.output.frames_every))
+    gauges = None
+    if case.gauges is not None:
+        specs = gauge_specs(case)
+        dx = scene.spacing
+        writer = GaugeWriter(out / "gauges.nc", specs, case_text,
+                             attrs={"csph_version": __version__, "spacing": dx,
+                                    "still_level": scene.still_level})
+        gauges = GaugeOutput(writer, specs, model, case.gauges.every, scene.still_level,
+                             [scene.bed_level(g["x"]) + dx for g in specs], scene.box[3],
+                             0.25 * dx)
+        callbacks.append(gauges)
+    callbacks.append(Progress(case.time.end, console=console, enabled=progress))
+
+    sim = Simulation(model, case.time.end, callbacks)
+    with sigterm_as_interrupt():
+        outcome = sim.run()
+    if outcome.status == "unstable":
+        # a last look at the particles for inspection, beside the frames written so far
+        write_frame(FrameWriter(out / "unstable"), model)
+
+    particles = model.n * model.step
+    summary = {
+        "case": case.name, "csph_version": __version__, "n_fluid": model.n_fluid,
+        "n_boundary": model.n_boundary, "n_retired": model.n_retired, "steps": model.step,
+        "t_end": model.t, "wall_time_s": sim.wall_time,
+        "particle_steps_per_s": particles / sim.wall_time if sim.wall_time > 0 else 0.0,
+        "dt_min_s": model.dt_smallest if model.step else None,
+        "threads": numba.get_num_threads(), "spacing": scene.spacing,
+        "status": outcome.status if outcome.status != "unstable" else outcome.reason,
+        "diagnosis": outcome.diagnosis or None,
+        "finished_at": time.strftime("%Y-%m-%dT%H:%M:%S"), "pid": os.getpid(),
+    }
+    write_json(out / "summary.json", summary)
+    return RunResult(summary, out, model, scene)
+
+
+def read_summary(out_dir: Path) -> dict:
+    return json.loads((Path(out_dir) / "summary.json").read_text())

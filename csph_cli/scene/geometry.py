@@ -1,0 +1,87 @@
+"""Boundary lines as segments, the breakwater solid, and the distance / crossing tests on them."""
+
+import math
+
+import numpy as np
+
+
+def polyline_segments(points) -> np.ndarray:
+    """(k, 4) array of segments x1, z1, x2, z2 of a polyline given as [[x, z], ...]."""
+    p = np.asarray(points, dtype=np.float64)
+    return np.column_stack([p[:-1, 0], p[:-1, 1], p[1:, 0], p[1:, 1]])
+
+
+def breakwater_polygon(toe_x: float, face_angle_deg: float, crest_z: float,
+                       x_back: float) -> np.ndarray:
+    """Corners of the breakwater solid: toe, top of the face, crest to x_back, down to the bed."""
+    run = crest_z / math.tan(math.radians(face_angle_deg)) if face_angle_deg < 90.0 else 0.0
+    top_x = toe_x + run
+    return np.array([[toe_x, 0.0], [top_x, crest_z], [max(x_back, top_x), crest_z],
+                     [max(x_back, top_x), 0.0]])
+
+
+def points_along(segments: np.ndarray, spacing: float) -> np.ndarray:
+    """Points every ~spacing along each segment, ends included, shared ends not repeated."""
+    out = []
+    for x1, z1, x2, z2 in segments:
+        n = max(1, int(round(math.hypot(x2 - x1, z2 - z1) / spacing)))
+        t = np.arange(n + 1) / n
+        out.append(np.column_stack([x1 + t * (x2 - x1), z1 + t * (z2 - z1)]))
+    if not out:
+        return np.zeros((0, 2))
+    return drop_close(np.concatenate(out), 0.5 * spacing)
+
+
+def drop_close(points: np.ndarray, tol: float, keep: np.ndarray | None = None) -> np.ndarray:
+    """Remove points closer than tol to an earlier point (or to any point of `keep`)."""
+    kept: list[np.ndarray] = []
+    ref = np.zeros((0, 2)) if keep is None else keep
+    for p in points:
+        if ref.shape[0] and np.min(np.hypot(*(ref - p).T)) < tol:
+            continue
+        kept.append(p)
+        ref = np.vstack([ref, p])
+    return np.array(kept).reshape(-1, 2)
+
+
+def distance_to_segments(px: np.ndarray, pz: np.ndarray, segments: np.ndarray) -> np.ndarray:
+    """Shortest distance from each point to any of the segments."""
+    best = np.full(px.shape, np.inf)
+    for x1, z1, x2, z2 in segments:
+        ex, ez = x2 - x1, z2 - z1
+        length2 = ex * ex + ez * ez
+        t = np.zeros_like(px) if length2 == 0 else ((px - x1) * ex + (pz - z1) * ez) / length2
+        t = np.clip(t, 0.0, 1.0)
+        best = np.minimum(best, np.hypot(px - (x1 + t * ex), pz - (z1 + t * ez)))
+    return best
+
+
+def crosses_segments(ax, az, bx, bz, segments: np.ndarray) -> np.ndarray:
+    """Whether each short segment a-b crosses or touches any boundary segment."""
+    hit = np.zeros(np.shape(ax), dtype=bool)
+    for x1, z1, x2, z2 in segments:
+        d1 = _orient(x1, z1, x2, z2, ax, az)
+        d2 = _orient(x1, z1, x2, z2, bx, bz)
+        d3 = _orient(ax, az, bx, bz, x1, z1)
+        d4 = _orient(ax, az, bx, bz, x2, z2)
+        hit |= (d1 * d2 <= 0) & (d3 * d4 <= 0)
+    return hit
+
+
+def _orient(x1, z1, x2, z2, px, pz):
+    return (x2 - x1) * (pz - z1) - (z2 - z1) * (px - x1)
+
+
+def inside_polygon(px: np.ndarray, pz: np.ndarray, poly: np.ndarray) -> np.ndarray:
+    """Even-odd rule point-in-polygon test."""
+    inside = np.zeros(px.shape, dtype=bool)
+    n = poly.shape[0]
+    for i in range(n):
+        x1, z1 = poly[i]
+        x2, z2 = poly[(i + 1) % n]
+        if z1 == z2:
+            continue
+        straddles = (z1 > pz) != (z2 > pz)
+        x_cross = x1 + (pz - z1) * (x2 - x1) / (z2 - z1)
+        inside ^= straddles & (px < x_cross)
+    return inside

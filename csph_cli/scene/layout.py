@@ -1,0 +1,229 @@
+"""From a validated case to particles: boundary rows along every line, fluid where it is wet.
+
+Boundary particles: one row at spacing ~dx along every wall polyline, the breakwater's face and
+crest, and the paddle. Wall particles that fall on the paddle line or inside the breakwater are
+dropped (the paddle and the solid replace those stretches of wall).
+
+Fluid: nodes of a square lattice of spacing dx, aligned with the paddle (or the leftmost wall) in
+x and with the bed (z = 0) in z, so that fluid starts exactly r0 = dx from walls on the lattice. A
+node is filled when its dx-square cell lies below the still-water level or inside a block, and wet
+when it is reachable from the interior without crossing a boundary line (a
+flood fill from the outside marks what is not), in front of the paddle, outside the breakwater,
+below the still level or inside a block, and at least `GAP` dx from every boundary line: the
+Lennard-Jones force (10) acts within r0 = dx, so a node closer than that would start with a kick.
+"""
+
+import math
+from collections import deque
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..case import Case
+from . import geometry as geo
+
+GAP = 0.9  # minimum start distance of fluid from boundary lines, in units of dx
+MAX_LATTICE_NODES = 50_000_000
+
+
+class SceneError(ValueError):
+    """A case that validates but describes an impossible scene; str() is one line with the key."""
+
+
+@dataclass
+class Scene:
+    """Particles of a case at t = 0 and the geometry facts later layers need."""
+
+    spacing: float
+    fluid_x: np.ndarray
+    fluid_z: np.ndarray
+    fluid_surface: np.ndarray  # free-surface height above each fluid particle at rest
+    fixed: np.ndarray  # (k, 2) fixed boundary particles
+    paddle: np.ndarray  # (k, 2) paddle particles at rest
+    box: tuple[float, float, float, float]  # xmin, xmax, zmin, zmax: leaving it retires fluid
+    segments: np.ndarray  # fixed boundary lines (walls and breakwater), (k, 4)
+    still_level: float  # still-water level (depth, or the top of the highest block)
+    wave_height: float  # H used in c_s and D (0 without a wavemaker)
+    breakwater: np.ndarray | None = None  # solid polygon corners
+    notes: list[str] = field(default_factory=list)
+
+    @property
+    def n_fluid(self) -> int:
+        return int(self.fluid_x.size)
+
+    @property
+    def n_boundary(self) -> int:
+        return int(self.fixed.shape[0] + self.paddle.shape[0])
+
+    def bed_level(self, x: float) -> float:
+        """Highest fixed boundary line under the still level at x (the local bed), or 0."""
+        best = 0.0
+        for x1, z1, x2, z2 in self.segments:
+            if x1 == x2 or not min(x1, x2) <= x <= max(x1, x2):
+                continue
+            z = z1 + (x - x1) * (z2 - z1) / (x2 - x1)
+            if best < z < self.still_level:
+                best = z
+        return best
+
+
+def build_scene(case: Case) -> Scene:
+    """Lay out the boundary and fluid particles of a case."""
+    dx = case.fluid.spacing
+    geom = case.geometry
+    segments = np.concatenate([geo.polyline_segments(line) for line in geom.walls])
+    all_x = list(segments[:, 0]) + list(segments[:, 2])
+    all_z = list(segments[:, 1]) + list(segments[:, 3])
+
+    wm = geom.wavemaker
+    paddle_seg = np.zeros((0, 4))
+    if wm is not None:
+        z_low = wm.hinge_z if wm.type == "flap" else 0.0
+        paddle_seg = np.array([[wm.x, z_low, wm.x, wm.top_z]])
+        all_x.append(wm.x)
+        all_z.append(wm.top_z)
+
+    bw_poly = None
+    if geom.breakwater is not None:
+        bw = geom.breakwater
+        bw_poly = geo.breakwater_polygon(bw.toe_x, bw.face_angle_deg, bw.crest_z, max(all_x))
+        face_and_crest = np.array([[*bw_poly[0], *bw_poly[1]], [*bw_poly[1], *bw_poly[2]]])
+        segments = np.concatenate([segments, face_and_crest])
+        all_x += list(bw_poly[:, 0])
+        all_z += list(bw_poly[:, 1])
+
+    xmin, xmax, zmin, zmax = min(all_x), max(all_x), min(all_z), max(all_z)
+    nodes = ((xmax - xmin) / dx + 5) * ((zmax - zmin) / dx + 5)
+    if nodes > MAX_LATTICE_NODES:
+        raise SceneError(f"fluid.spacing: {dx:g} would need about {nodes:.2g} lattice nodes; "
+                         f"allowed: at most {MAX_LATTICE_NODES:.0e} (use a larger spacing)")
+
+    fixed = _fixed_particles(segments[: len(segments) - (0 if bw_poly is None else 2)],
+                             segments[len(segments) - 2:] if bw_poly is not None else None,
+                             bw_poly, paddle_seg, dx)
+    paddle = geo.points_along(paddle_seg, dx) if wm is not None else np.zeros((0, 2))
+
+    if wm is not None and bw_poly is not None and wm.x >= geom.breakwater.toe_x:
+        raise SceneError(f"geometry.wavemaker.x: {wm.x:g} is at or behind the breakwater toe "
+                         f"({geom.breakwater.toe_x:g}); allowed: a paddle seaward of the toe")
+
+    still = _still_level(case)
+    fx, fz, surf = _wet_lattice(case, segments, paddle_seg, bw_poly, dx, still,
+                                (xmin, xmax, zmin))
+    if fx.size == 0:
+        raise SceneError("fluid: no fluid particle fits inside the walls (check fluid.depth / "
+                         "fluid.blocks against geometry.walls)")
+
+    h = case.sph.h_factor * dx
+    margin = 4.0 * h
+    box = (xmin - margin, xmax + margin, zmin - margin, zmax + max(margin, 0.5 * (zmax - zmin)))
+    _check_gauges(case, box)
+    wave_height = _wave_height(case, still)
+    return Scene(spacing=dx, fluid_x=fx, fluid_z=fz, fluid_surface=surf, fixed=fixed,
+                 paddle=paddle, box=box, segments=segments, still_level=still,
+                 wave_height=wave_height, breakwater=bw_poly)
+
+
+def _still_level(case: Case) -> float:
+    if case.fluid.depth is not None:
+        return case.fluid.depth
+    return max(b.z[1] for b in case.fluid.blocks)
+
+
+def _wave_height(case: Case, still: float) -> float:
+    wm = case.geometry.wavemaker
+    if wm is None:
+        return 0.0
+    if wm.height is not None:
+        return wm.height
+    from ..analysis.theory import height_for_stroke
+
+    return height_for_stroke(wm.type, wm.stroke, wm.period, still,
+                             wm.hinge_z if wm.type == "flap" else 0.0, case.gravity)
+
+
+def _fixed_particles(wall_segs, bw_segs, bw_poly, paddle_seg, dx) -> np.ndarray:
+    walls = geo.points_along(wall_segs, dx)
+    keep = np.ones(walls.shape[0], dtype=bool)
+    if paddle_seg.shape[0]:
+        keep &= geo.distance_to_segments(walls[:, 0], walls[:, 1], paddle_seg) >= 0.5 * dx
+    if bw_poly is None:
+        return walls[keep]
+    face = geo.points_along(bw_segs, dx)
+    inside = geo.inside_polygon(walls[:, 0], walls[:, 1], bw_poly)
+    outline = np.column_stack([bw_poly, np.roll(bw_poly, -1, axis=0)])
+    near_outline = geo.distance_to_segments(walls[:, 0], walls[:, 1], outline) < 0.5 * dx
+    walls = walls[keep & ~(inside & ~near_outline)]
+    walls = geo.drop_close(walls, 0.5 * dx, keep=face)
+    return np.concatenate([face, walls])
+
+
+def _wet_lattice(case, segments, paddle_seg, bw_poly, dx, still, lows):
+    """Flood-fill the lattice from its outer ring; what the fill cannot reach is the interior."""
+    xmin, xmax, zmin = lows
+    x0 = case.geometry.wavemaker.x if case.geometry.wavemaker is not None else xmin
+    blocks = case.fluid.blocks
+    z_wet = max([still] + [b.z[1] for b in blocks])
+    i_lo = int(math.floor((xmin - x0) / dx)) - 2
+    i_hi = int(math.ceil((xmax - x0) / dx)) + 2
+    xs = x0 + dx * np.arange(i_lo, i_hi + 1)
+    zs = dx * np.arange(int(math.floor(zmin / dx)) - 2, int(math.ceil(z_wet / dx)) + 1)
+    gx, gz = np.meshgrid(xs, zs, indexing="ij")
+    nx, nz = gx.shape
+    cut = np.concatenate([segments, paddle_seg])
+    # edges between 4-neighbours that cross a boundary line are closed
+    open_x = ~geo.crosses_segments(gx[:-1, :], gz[:-1, :], gx[1:, :], gz[1:, :], cut)
+    open_z = ~geo.crosses_segments(gx[:, :-1], gz[:, :-1], gx[:, 1:], gz[:, 1:], cut)
+    outside = np.zeros((nx, nz), dtype=bool)
+    queue = deque()
+    for i in range(nx):
+        for j in range(nz):
+            # the outer ring, except the top row: the free surface is open, not outside
+            if i in (0, nx - 1) or j == 0:
+                outside[i, j] = True
+                queue.append((i, j))
+    while queue:
+        i, j = queue.popleft()
+        for di, dj, ok in ((1, 0, i < nx - 1 and open_x[i, j]), (-1, 0, i > 0 and open_x[i - 1, j]),
+                           (0, 1, j < nz - 1 and open_z[i, j]),
+                           (0, -1, j > 0 and open_z[i, j - 1])):
+            if ok and not outside[i + di, j + dj]:
+                outside[i + di, j + dj] = True
+                queue.append((i + di, j + dj))
+    px, pz = gx.ravel(), gz.ravel()
+    wet = ~outside.ravel()
+    wet &= geo.distance_to_segments(px, pz, cut) >= GAP * dx
+    if case.geometry.wavemaker is not None:
+        wet &= px > case.geometry.wavemaker.x
+    if bw_poly is not None:
+        wet &= ~geo.inside_polygon(px, pz, bw_poly)
+    # a node is filled when its dx-square cell lies in the water: below the still level or
+    # inside a block
+    eps = 1e-9 * dx
+    half = 0.5 * dx
+    filled = np.zeros(px.shape, dtype=bool)
+    surface = np.full(px.shape, -np.inf)
+    if case.fluid.depth is not None:
+        below = pz + half <= still + eps
+        filled |= below
+        surface = np.where(below, still, surface)
+    for b in blocks:
+        inb = ((px - half >= b.x[0] - eps) & (px + half <= b.x[1] + eps)
+               & (pz - half >= b.z[0] - eps) & (pz + half <= b.z[1] + eps))
+        filled |= inb
+        surface = np.where(inb, np.maximum(surface, b.z[1]), surface)
+    wet &= filled
+    return px[wet], pz[wet], surface[wet]
+
+
+def _check_gauges(case: Case, box) -> None:
+    if case.gauges is None:
+        return
+    xmin, xmax, zmin, zmax = box
+    for k, g in enumerate(case.gauges.points):
+        if not xmin <= g.x <= xmax:
+            raise SceneError(f"gauges.points[{k}].x: {g.x:g} is outside the domain; allowed: "
+                             f"{xmin:.3g} to {xmax:.3g}")
+        if g.z is not None and not zmin <= g.z <= zmax:
+            raise SceneError(f"gauges.points[{k}].z: {g.z:g} is outside the domain; allowed: "
+                             f"{zmin:.3g} to {zmax:.3g}")
