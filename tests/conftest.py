@@ -1,0 +1,39 @@
+"""Shared fixtures: small cases built in code, so tests do not depend on the shipped spacings."""
+
+import pytest
+
+from csph_cli.case import case_from_dict
+
+
+def tank_dict(spacing=0.05, depth=0.5, end=1.0, **extra):
+    data = {"name": "tank", "fluid": {"spacing": spacing, "depth": depth},
+            "geometry": {"walls": [[[0.0, 0.8], [0.0, 0.0], [1.0, 0.0], [1.0, 0.8]]]},
+            "time": {"end": end}}
+    data.update(extra)
+    return data
+
+
+def flume_dict(spacing=0.05, end=0.5, **extra):
+    """A coarse version of the Zhang et al. (2001) flume: flap, vertical wall, gauges."""
+    data = {
+        "name": "flume",
+        "fluid": {"spacing": spacing, "depth": 0.65},
+        "geometry": {
+            "walls": [[[-0.1, 0.0], [5.4, 0.0], [5.4, 0.75]]],
+            "wavemaker": {"type": "flap", "x": 0.0, "top_z": 1.0, "period": 1.4,
+                          "height": 0.09, "ramp": 0.5},
+        },
+        "time": {"end": end},
+        "output": {"frames_every": 0.1},
+        "gauges": {"every": 0.02, "points": [
+            {"name": "eta_wall", "kind": "surface", "x": 5.3},
+            {"name": "node1", "kind": "velocity", "x": 4.71, "z": 0.25},
+            {"name": "p_bed", "kind": "pressure", "x": 2.0, "z": 0.05}]},
+    }
+    data.update(extra)
+    return data
+
+
+@pytest.fixture
+def make_case():
+    return lambda data: case_from_dict(data, source="test")
