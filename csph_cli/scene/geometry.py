@@ -64,7 +64,10 @@ def crosses_segments(ax, az, bx, bz, segments: np.ndarray) -> np.ndarray:
         d2 = _orient(x1, z1, x2, z2, bx, bz)
         d3 = _orient(ax, az, bx, bz, x1, z1)
         d4 = _orient(ax, az, bx, bz, x2, z2)
-        hit |= (d1 * d2 <= 0) & (d3 * d4 <= 0)
+        # the bounding-box test rules out collinear segments that do not overlap
+        boxes = ((np.minimum(ax, bx) <= max(x1, x2)) & (np.maximum(ax, bx) >= min(x1, x2))
+                 & (np.minimum(az, bz) <= max(z1, z2)) & (np.maximum(az, bz) >= min(z1, z2)))
+        hit |= (d1 * d2 <= 0) & (d3 * d4 <= 0) & boxes
     return hit
 
 

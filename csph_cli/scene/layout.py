@@ -93,7 +93,9 @@ def build_scene(case: Case) -> Scene:
         all_z += list(bw_poly[:, 1])
 
     xmin, xmax, zmin, zmax = min(all_x), max(all_x), min(all_z), max(all_z)
-    nodes = ((xmax - xmin) / dx + 5) * ((zmax - zmin) / dx + 5)
+    still = _still_level(case)
+    z_wet = max([still] + [b.z[1] for b in case.fluid.blocks])
+    nodes = ((xmax - xmin) / dx + 5) * ((max(zmax, z_wet) - zmin) / dx + 5)
     if nodes > MAX_LATTICE_NODES:
         raise SceneError(f"fluid.spacing: {dx:g} would need about {nodes:.2g} lattice nodes; "
                          f"allowed: at most {MAX_LATTICE_NODES:.0e} (use a larger spacing)")
@@ -107,12 +109,11 @@ def build_scene(case: Case) -> Scene:
         raise SceneError(f"geometry.wavemaker.x: {wm.x:g} is at or behind the breakwater toe "
                          f"({geom.breakwater.toe_x:g}); allowed: a paddle seaward of the toe")
 
-    still = _still_level(case)
     fx, fz, surf = _wet_lattice(case, segments, paddle_seg, bw_poly, dx, still,
                                 (xmin, xmax, zmin))
     if fx.size == 0:
         raise SceneError("fluid: no fluid particle fits inside the walls (check fluid.depth / "
-                         "fluid.blocks against geometry.walls)")
+                         "fluid.blocks against geometry.walls; walls must rise above the water)")
 
     h = case.sph.h_factor * dx
     margin = 4.0 * h
@@ -167,7 +168,10 @@ def _wet_lattice(case, segments, paddle_seg, bw_poly, dx, still, lows):
     i_lo = int(math.floor((xmin - x0) / dx)) - 2
     i_hi = int(math.ceil((xmax - x0) / dx)) + 2
     xs = x0 + dx * np.arange(i_lo, i_hi + 1)
-    zs = dx * np.arange(int(math.floor(zmin / dx)) - 2, int(math.ceil(z_wet / dx)) + 1)
+    # rows only up to the highest one that can be filled: a row above the wall tops would let
+    # the flood fill from outside pour over the walls into the flume
+    z_row_top = int(math.floor((z_wet - 0.5 * dx) / dx + 1e-9))
+    zs = dx * np.arange(int(math.floor(zmin / dx)) - 2, z_row_top + 1)
     gx, gz = np.meshgrid(xs, zs, indexing="ij")
     nx, nz = gx.shape
     cut = np.concatenate([segments, paddle_seg])

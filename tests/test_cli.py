@@ -1,0 +1,95 @@
+"""The command line: clear one-line errors and exit codes, never a traceback."""
+
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+import yaml
+from conftest import tank_dict
+from typer.testing import CliRunner
+
+from csph_cli.cli import app
+
+CASES = sorted(Path(__file__).resolve().parents[1].joinpath("cases").glob("*.yaml"))
+runner = CliRunner()
+
+
+def _write(tmp_path, data, name="case.yaml"):
+    path = tmp_path / name
+    path.write_text(data if isinstance(data, str) else yaml.safe_dump(data))
+    return path
+
+
+def _one_line_error(result, *words):
+    text = result.output.strip()
+    assert result.exit_code == 2, text
+    assert "Traceback" not in text
+    lines = [line for line in text.splitlines() if line.strip()]
+    assert len(lines) == 1, text
+    for w in words:
+        assert w in lines[0], lines[0]
+
+
+@pytest.mark.parametrize("case_file", CASES, ids=[c.stem for c in CASES])
+def test_every_shipped_case_checks(case_file):
+    result = runner.invoke(app, ["check", str(case_file)])
+    assert result.exit_code == 0, result.output
+    assert "# particles:" in result.output
+
+
+def test_bad_key_is_one_line(tmp_path):
+    data = tank_dict()
+    data["fluid"]["spacng"] = 0.1
+    _one_line_error(runner.invoke(app, ["run", str(_write(tmp_path, data))]), "fluid.spacng",
+                    "allowed")
+
+
+def test_negative_spacing(tmp_path):
+    data = tank_dict(spacing=-0.1)
+    _one_line_error(runner.invoke(app, ["check", str(_write(tmp_path, data))]), "fluid.spacing")
+
+
+def test_missing_file_and_non_yaml(tmp_path):
+    _one_line_error(runner.invoke(app, ["run", str(tmp_path / "nope.yaml")]), "nope.yaml")
+    _one_line_error(runner.invoke(app, ["run", str(_write(tmp_path, "name: [unclosed\n"))]),
+                    "YAML")
+
+
+def test_geometric_error_names_the_key(tmp_path):
+    data = tank_dict(gauges={"every": 0.01, "points": [{"name": "g", "kind": "surface",
+                                                         "x": 50.0}]})
+    _one_line_error(runner.invoke(app, ["check", str(_write(tmp_path, data))]),
+                    "gauges.points[0].x")
+
+
+def test_absurd_spacing_fails_fast(tmp_path):
+    _one_line_error(runner.invoke(app, ["check", str(_write(tmp_path, tank_dict(spacing=1e-5)))]),
+                    "fluid.spacing", "lattice nodes")
+
+
+def test_bad_threads_and_sizes(tmp_path):
+    case = str(_write(tmp_path, tank_dict(end=0.01)))
+    _one_line_error(runner.invoke(app, ["run", case, "--threads", "999"]), "--threads")
+    _one_line_error(runner.invoke(app, ["bench", "--sizes", "lots"]), "--sizes")
+
+
+def test_run_overrides_and_exit_zero(tmp_path):
+    case = str(_write(tmp_path, tank_dict(end=1.0)))
+    out = tmp_path / "out"
+    result = runner.invoke(app, ["run", case, "--end", "0.02", "--spacing", "0.1", "--out",
+                                 str(out), "--threads", "1"])
+    assert result.exit_code == 0, result.output
+    resolved = yaml.safe_load((out / "case.yaml").read_text())
+    assert resolved["time"]["end"] == 0.02 and resolved["fluid"]["spacing"] == 0.1
+
+
+def test_console_script_runs(tmp_path):
+    """The installed entry point, as a user calls it."""
+    case = str(_write(tmp_path, tank_dict(end=0.01, spacing=0.1)))
+    exe = Path(sys.executable).with_name("csph")
+    proc = subprocess.run([str(exe), "check", case], capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stderr
+    proc = subprocess.run([str(exe), "check", str(tmp_path / "missing.yaml")],
+                          capture_output=True, text=True)
+    assert proc.returncode == 2 and "Traceback" not in proc.stderr
