@@ -33,8 +33,7 @@ lint: $(VENV)/.installed-test
 	$(BIN)/ruff check .
 
 bench: $(VENV)/.installed
-	$(BIN)/csph bench --threads 1 --json runs/bench_1thread.json
-	$(BIN)/csph bench --json runs/bench.json
+	$(BIN)/csph bench --sizes 20000,40000,100000 --first-step --json runs/bench.json
 
 check-cases: $(VENV)/.installed
 	for c in cases/*.yaml; do $(BIN)/csph check $$c > /dev/null || exit 1; done

@@ -92,12 +92,14 @@ def bench_size(n_particles: int, steps: int | None = None) -> dict:
     if not result.ok:
         raise RuntimeError(f"bench scene went unstable: {result.reason}")
     split = phase_split(model, max(5, steps // 10))
+    replay = sum(split.values())
     per_step = wall / steps
-    split["other"] = max(0.0, per_step - sum(split.values()))
     return {"particles": n, "n_fluid": model.n_fluid, "spacing": model.physics.spacing,
             "steps": steps, "wall_s": wall, "particle_steps_per_s": n * steps / wall,
             "seconds_per_step": per_step,
-            "split_fraction": {k: v / per_step for k, v in split.items()},
+            # phases as fractions of the replayed step; the fused loop saves the call overheads
+            "split_fraction": {k: v / replay for k, v in split.items()},
+            "replay_over_fused": replay / per_step,
             "peak_bytes_per_particle": peak / n, "threads": numba.get_num_threads()}
 
 
@@ -111,20 +113,30 @@ def time_to_first_step(cache_dir: Path) -> float:
     return float(out.stdout.strip().splitlines()[-1])
 
 
-def run_bench(sizes, steps=None, json_file=None, echo=print, first_step=False) -> list[dict]:
+def run_bench(sizes, threads=None, steps=None, json_file=None, echo=print,
+              first_step=False) -> dict:
+    """Bench each size at each thread count (default: 1 and all cores, plus the efficiency)."""
+    counts = threads or sorted({1, numba.config.NUMBA_NUM_THREADS})
+    echo("csph bench: dam break, the paper's scheme (2 rate evaluations a step), float64")
+    echo(f"{'threads':>7} {'particles':>10} {'steps':>6} {'wall s':>8} {'p-steps/s':>10} "
+         f"{'ns/p-step':>9} {'cells':>6} {'rates':>6} {'integr':>6} {'B/part':>7}")
     rows = []
-    echo(f"csph bench: dam break, paper's scheme (2 rate evaluations a step), "
-         f"{numba.get_num_threads()} thread(s)")
-    echo(f"{'particles':>10} {'steps':>6} {'wall s':>8} {'p-steps/s':>10} {'cells':>6} "
-         f"{'rates':>6} {'integr':>6} {'other':>6} {'B/part':>7}")
-    for size in sizes:
-        r = bench_size(size, steps)
-        rows.append(r)
-        f = r["split_fraction"]
-        echo(f"{r['particles']:>10} {r['steps']:>6} {r['wall_s']:>8.2f} "
-             f"{r['particle_steps_per_s']:>10.3g} {f['cells']:>6.1%} {f['rates']:>6.1%} "
-             f"{f['integration']:>6.1%} {f['other']:>6.1%} {r['peak_bytes_per_particle']:>7.0f}")
-    report = {"threads": numba.get_num_threads(), "sizes": rows}
+    for nt in counts:
+        numba.set_num_threads(nt)
+        for size in sizes:
+            r = bench_size(size, steps)
+            rows.append(r)
+            f = r["split_fraction"]
+            echo(f"{nt:>7} {r['particles']:>10} {r['steps']:>6} {r['wall_s']:>8.2f} "
+                 f"{r['particle_steps_per_s']:>10.3g} {1e9 / r['particle_steps_per_s']:>9.0f} "
+                 f"{f['cells']:>6.1%} {f['rates']:>6.1%} {f['integration']:>6.1%} "
+                 f"{r['peak_bytes_per_particle']:>7.0f}")
+    report = {"sizes": rows}
+    if len(counts) > 1:
+        report["parallel_efficiency"] = efficiency(rows, counts)
+        for e in report["parallel_efficiency"]:
+            echo(f"parallel efficiency at {e['particles']} particles, {e['threads']} threads: "
+                 f"{e['efficiency']:.0%} (speed-up {e['speedup']:.2f})")
     if first_step:
         import tempfile
 
@@ -134,5 +146,18 @@ def run_bench(sizes, steps=None, json_file=None, echo=print, first_step=False) -
         report["first_step_s"] = {"cold": cold, "cached": cached}
         echo(f"time to first step: {cold:.1f} s cold (compiling), {cached:.1f} s cached")
     if json_file:
+        Path(json_file).parent.mkdir(parents=True, exist_ok=True)
         Path(json_file).write_text(json.dumps(report, indent=2))
-    return rows
+    return report
+
+
+def efficiency(rows: list[dict], counts: list[int]) -> list[dict]:
+    """Speed-up over one thread, divided by the thread count, per size."""
+    base = {r["particles"]: r["particle_steps_per_s"] for r in rows if r["threads"] == 1}
+    out = []
+    for r in rows:
+        if r["threads"] > 1 and r["particles"] in base:
+            speedup = r["particle_steps_per_s"] / base[r["particles"]]
+            out.append({"particles": r["particles"], "threads": r["threads"],
+                        "speedup": speedup, "efficiency": speedup / r["threads"]})
+    return out

@@ -99,8 +99,10 @@ def bench(threads: int = ThreadsOption,
           sizes: str = typer.Option("10000,40000,160000", "--sizes",
                                     help="particle counts, comma separated"),
           steps: int = typer.Option(None, "--steps", help="timed steps per size"),
-          json_file: Path = typer.Option(None, "--json", help="write the results here")):
-    """Particle-steps per second on a fixed dam-break scene."""
+          json_file: Path = typer.Option(None, "--json", help="write the results here"),
+          first_step: bool = typer.Option(False, "--first-step",
+                                          help="also time the first step, cold and cached")):
+    """Particle-steps per second on a fixed dam-break scene (1 thread and all cores)."""
     from .bench import run_bench
 
     try:
@@ -110,7 +112,8 @@ def bench(threads: int = ThreadsOption,
     if not counts or min(counts) < 100:
         _fail(f"--sizes: {sizes!r}; allowed: particle counts of 100 or more")
     _threads(threads)
-    run_bench(counts, steps=steps, json_file=json_file, echo=typer.echo)
+    run_bench(counts, threads=[threads] if threads else None, steps=steps, json_file=json_file,
+              echo=typer.echo, first_step=first_step)
 
 
 if __name__ == "__main__":

@@ -287,7 +287,7 @@ def test_rates_parameters_follow_the_paper():
     assert prm[pm.C_REF] == pytest.approx(12 * math.sqrt(G * 0.5), rel=1e-15)
     assert prm[pm.B_TAIT] == pytest.approx(1000 * prm[pm.C_REF] ** 2 / 7, rel=1e-14)
     assert prm[pm.GZ] == -G and prm[pm.GX] == 0.0
-    assert prm[pm.CELL] >= 2 * h
+    assert prm[pm.CELL] * prm[pm.CELL_REACH] >= 2 * h * (1 - 1e-12)
     assert ph.alpha == 0.01 and ph.beta == 0.0 and ph.xsph == 0.5
 
 

@@ -1,8 +1,9 @@
 """Cell-linked list by counting sort, and the reordering of particles by cell.
 
-Cells are square, of side >= 2h (the kernel support), numbered row by row: c = iz * ncx + ix.
-After `sort_by_cell`, the particles of cell c are the contiguous index range
-cstart[c] .. cstart[c + 1] - 1, so the three cells ix-1..ix+1 of one row are one range too.
+Cells are square, of side 2h / reach (reach 1: the kernel support; reach 2: half of it), numbered
+row by row: c = iz * ncx + ix. After `sort_by_cell`, the particles of cell c are the contiguous
+index range cstart[c] .. cstart[c + 1] - 1, so the cells ix-reach..ix+reach of one row are one
+range too: a neighbour search visits 2 reach + 1 ranges.
 Retired particles go to a last, virtual cell (index ncx * ncz) that nobody searches.
 """
 
@@ -20,6 +21,16 @@ def cell_coords(x, z, prm):
     ix = min(max(ix, 0), ncx - 1)
     iz = min(max(iz, 0), ncz - 1)
     return ix, iz
+
+
+@kernel
+def row_span(cstart, prm, ix, jz, reach):
+    """The index range of the cells ix - reach .. ix + reach in cell row jz (empty off the grid)."""
+    ncx = int(prm[NCX])
+    if jz < 0 or jz >= int(prm[NCZ]):
+        return 0, 0
+    row = jz * ncx
+    return cstart[row + max(ix - reach, 0)], cstart[row + min(ix + reach, ncx - 1) + 1]
 
 
 @serial

@@ -1,6 +1,28 @@
-"""The one place where numba's compilation flags live."""
+"""The one place where numba's compilation flags live.
+
+numba's on-disk cache checks only the source file of each function, not of the functions it
+calls: after an edit to `rates.py`, a cached `step.advance` would keep running the old rates.
+So the cache lives in a folder keyed by a hash of every source file of this package's model
+layer; any edit there starts a fresh cache.
+"""
+
+import hashlib
+import os
+from pathlib import Path
 
 import numba
+
+
+def _model_source_hash() -> str:
+    digest = hashlib.sha256()
+    for path in sorted(Path(__file__).parent.glob("*.py")):
+        digest.update(path.name.encode())
+        digest.update(path.read_bytes())
+    return digest.hexdigest()[:16]
+
+
+_base = os.environ.get("NUMBA_CACHE_DIR") or str(Path.home() / ".cache" / "csph" / "numba")
+numba.config.CACHE_DIR = str(Path(_base) / _model_source_hash())
 
 # fastmath is left off: float64 results must match the brute-force oracle to round-off and be
 # reproducible between serial and parallel runs.

@@ -57,6 +57,7 @@ class Physics:
     cfl: float
     shepard_every: int
     rho_tol: float = 0.2
+    cell_reach: int = 2  # cells of side 2h / reach; 2 measured faster (docs/performance.md)
 
     @property
     def dt_acoustic(self) -> float:
@@ -120,7 +121,7 @@ class Model:
         self.S, self.S2 = S, np.empty_like(S)
         self.n_fluid, self.n_boundary = nf, nb + npd
         xmin, xmax, zmin, zmax = box
-        cell = 2.0 * ph.h
+        cell = 2.0 * ph.h / ph.cell_reach
         ncx = max(1, math.ceil((xmax - xmin) / cell))
         ncz = max(1, math.ceil((zmax - zmin) / cell))
         self.prm = pm.pack(
@@ -129,7 +130,7 @@ class Model:
             lj_d=ph.lj_d, lj_r0=ph.spacing, lj_n1=ph.lj_n1, lj_n2=ph.lj_n2, gx=0.0,
             gz=-ph.gravity, cfl=ph.cfl, cell=cell, xmin=xmin, zmin=zmin, ncx=ncx, ncz=ncz,
             xmax=xmax, zmax=zmax, rho_tol=ph.rho_tol, dt_min=1e-3 * ph.dt_acoustic,
-            shepard_every=ph.shepard_every)
+            shepard_every=ph.shepard_every, cell_reach=ph.cell_reach)
         if paddle is not None:
             self.prm[pm.PAD_TYPE] = pm.PADDLE_FLAP if paddle.kind == "flap" else pm.PADDLE_PISTON
             self.prm[pm.PAD_X], self.prm[pm.PAD_HZ] = paddle.x, paddle.hinge_z

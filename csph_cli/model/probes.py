@@ -4,10 +4,10 @@ import math
 
 import numpy as np
 
-from .cells import cell_coords
+from .cells import cell_coords, row_span
 from .jit import parallel, prange, serial
 from .kernel import cubic_w
-from .params import NCX, SIGMA, H
+from .params import CELL_REACH, SIGMA, H
 from .state import FLUID, KIND, MASS, RHO, P, U, W, X, Z
 
 
@@ -15,20 +15,15 @@ from .state import FLUID, KIND, MASS, RHO, P, U, W, X, Z
 def interpolate_at(S, prm, cstart, xp, zp):
     """Kernel sum sum_b V_b W and Shepard averages of u, w, p at (xp, zp) over fluid b."""
     h, sigma = prm[H], prm[SIGMA]
-    ncx = int(prm[NCX])
-    nrows = cstart.shape[0] - 2
+    reach = int(prm[CELL_REACH])
     support2 = 4.0 * h * h
     wsum = 0.0
     us = 0.0
     ws = 0.0
     ps = 0.0
     ix, iz = cell_coords(xp, zp, prm)
-    for jz in range(iz - 1, iz + 2):
-        row = jz * ncx
-        if jz < 0 or row >= nrows:
-            continue
-        first = cstart[row + max(ix - 1, 0)]
-        last = cstart[row + min(ix + 1, ncx - 1) + 1]
+    for jz in range(iz - reach, iz + reach + 1):
+        first, last = row_span(cstart, prm, ix, jz, reach)
         for b in range(first, last):
             if S[KIND, b] != FLUID:
                 continue

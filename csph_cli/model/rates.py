@@ -2,10 +2,10 @@
 
 import math
 
-from .cells import cell_coords
+from .cells import cell_coords, row_span
 from .jit import parallel, prange
 from .kernel import cubic_grad_factor, cubic_w
-from .params import ALPHA, BETA, ETA2, GX, GZ, LJ_D, LJ_N1, LJ_N2, LJ_R0, NCX, SIGMA, XSPH, H
+from .params import ALPHA, BETA, CELL_REACH, ETA2, GX, GZ, LJ_D, LJ_N1, LJ_N2, LJ_R0, SIGMA, XSPH, H
 from .state import AX, AZ, DRHO, DTB, FLUID, KIND, MASS, RETIRED, RHO, VX, VZ, C, P, U, W, X, Z
 from .terms import (
     artificial_viscosity,
@@ -29,8 +29,7 @@ def compute_rates(S, n, prm, cstart):
     alpha, beta, eps = prm[ALPHA], prm[BETA], prm[XSPH]
     lj_d, r0, n1, n2 = prm[LJ_D], prm[LJ_R0], prm[LJ_N1], prm[LJ_N2]
     gx, gz = prm[GX], prm[GZ]
-    ncx = int(prm[NCX])
-    nrows = cstart.shape[0] - 2
+    reach = int(prm[CELL_REACH])
     support2 = 4.0 * h * h
     for a in prange(n):
         if S[KIND, a] != FLUID:
@@ -44,12 +43,8 @@ def compute_rates(S, n, prm, cstart):
         vz = 0.0
         vsig = 0.0
         ix, iz = cell_coords(xa, za, prm)
-        for jz in range(iz - 1, iz + 2):
-            row = jz * ncx
-            if jz < 0 or row >= nrows:
-                continue
-            first = cstart[row + max(ix - 1, 0)]
-            last = cstart[row + min(ix + 1, ncx - 1) + 1]
+        for jz in range(iz - reach, iz + reach + 1):
+            first, last = row_span(cstart, prm, ix, jz, reach)
             for b in range(first, last):
                 dx = xa - S[X, b]
                 dz = za - S[Z, b]

@@ -2,10 +2,10 @@
 
 import math
 
-from .cells import cell_coords
+from .cells import cell_coords, row_span
 from .jit import parallel, prange
 from .kernel import cubic_w
-from .params import NCX, SIGMA, H
+from .params import CELL_REACH, SIGMA, H
 from .state import FLUID, KIND, MASS, RHO, RHO0, X, Z
 
 
@@ -17,8 +17,7 @@ def shepard_filter(S, n, prm, cstart):
     so no particle reads a neighbour's already-filtered density.
     """
     h, sigma = prm[H], prm[SIGMA]
-    ncx = int(prm[NCX])
-    nrows = cstart.shape[0] - 2
+    reach = int(prm[CELL_REACH])
     support2 = 4.0 * h * h
     for a in prange(n):
         if S[KIND, a] != FLUID:
@@ -28,12 +27,8 @@ def shepard_filter(S, n, prm, cstart):
         num = 0.0
         den = 0.0
         ix, iz = cell_coords(xa, za, prm)
-        for jz in range(iz - 1, iz + 2):
-            row = jz * ncx
-            if jz < 0 or row >= nrows:
-                continue
-            first = cstart[row + max(ix - 1, 0)]
-            last = cstart[row + min(ix + 1, ncx - 1) + 1]
+        for jz in range(iz - reach, iz + reach + 1):
+            first, last = row_span(cstart, prm, ix, jz, reach)
             for b in range(first, last):
                 if S[KIND, b] != FLUID:
                     continue
