@@ -8,7 +8,7 @@ CASE ?= cases/slope_2to1.yaml
 SPACING ?=
 SPACING_ARG := $(if $(SPACING),--spacing $(SPACING),)
 
-.PHONY: run test lint bench check-cases clean
+.PHONY: run test lint bench validate check-cases clean
 
 $(BIN)/activate:
 	$(PYTHON) -m venv $(VENV)
@@ -34,6 +34,14 @@ lint: $(VENV)/.installed-test
 
 bench: $(VENV)/.installed
 	$(BIN)/csph bench --sizes 20000,40000,100000 --first-step --json runs/bench.json
+
+# the paper's validation at its spacing, the error-against-run-time sweep, the still tank
+# (about 20 minutes on 2 cores)
+VALIDATE_SPACINGS ?= 0.04,0.03,0.02
+validate: $(VENV)/.installed
+	$(BIN)/csph validate zhang2001
+	$(BIN)/csph validate zhang2001 --spacings $(VALIDATE_SPACINGS) --out runs/validate/convergence
+	$(BIN)/csph validate still_tank
 
 check-cases: $(VENV)/.installed
 	for c in cases/*.yaml; do $(BIN)/csph check $$c > /dev/null || exit 1; done

@@ -94,6 +94,48 @@ def check(case_file: Path = typer.Argument(..., help="YAML case file"),
         err.print(f"[yellow]warning:[/] {w}", highlight=False, soft_wrap=True)
 
 
+VALIDATIONS = ("zhang2001", "still_tank")
+
+
+@app.command()
+def validate(name: str = typer.Argument(..., help="zhang2001 | still_tank"),
+             spacing: float = typer.Option(None, "--spacing", help="particle spacing dx"),
+             spacings: str = typer.Option(None, "--spacings",
+                                          help="zhang2001: a sweep, e.g. 0.04,0.03,0.02"),
+             end: float = typer.Option(None, "--end", help="override the simulated time"),
+             out: Path = typer.Option(None, "--out", help="default runs/validate/<name>"),
+             threads: int = ThreadsOption):
+    """Run a validation against published references; writes report.md and validation.json."""
+    if name not in VALIDATIONS:
+        _fail(f"validate: unknown validation {name!r}; allowed: {', '.join(VALIDATIONS)}")
+    _threads(threads)
+    out = out or Path("runs") / "validate" / name
+    sweep_dx = None
+    if spacings is not None:
+        try:
+            sweep_dx = [float(v) for v in spacings.split(",") if v.strip()]
+        except ValueError:
+            _fail(f"--spacings: {spacings!r} is not a list of numbers; allowed: e.g. 0.04,0.02")
+        if len(sweep_dx) < 2 or min(sweep_dx) <= 0 or name != "zhang2001":
+            _fail(f"--spacings: {spacings!r}; allowed: two or more positive spacings, for "
+                  "zhang2001")
+    if spacing is not None and spacing <= 0:
+        _fail(f"--spacing: {spacing:g}; allowed: > 0")
+    if name == "still_tank":
+        from .validate.still_tank import run_still_tank
+
+        run_still_tank(out, spacing=spacing, end=end, echo=typer.echo)
+    elif sweep_dx:
+        from .validate.convergence import sweep
+
+        sweep(sweep_dx, out, end=end, echo=typer.echo)
+    else:
+        from .validate.zhang2001 import run_one
+
+        run_one(spacing, out, end=end, progress=sys.stderr.isatty(), echo=typer.echo)
+    typer.echo(f"report: {out / ('convergence.md' if sweep_dx else 'report.md')}")
+
+
 @app.command()
 def bench(threads: int = ThreadsOption,
           sizes: str = typer.Option("10000,40000,160000", "--sizes",

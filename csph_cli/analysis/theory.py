@@ -187,3 +187,10 @@ def breaking_steepness_limit(period: float, depth: float, g: float = G) -> float
     """Miche (1944) breaking limit: H_max = 0.142 L tanh(k d)."""
     k = wavenumber(period, depth, g)
     return 0.142 * (2.0 * math.pi / k) * math.tanh(k * depth)
+
+
+def group_velocity(period: float, depth: float, g: float = G) -> float:
+    """Linear group velocity c_g = (omega / k) (1 + 2kd / sinh 2kd) / 2."""
+    k = wavenumber(period, depth, g)
+    kd = k * depth
+    return _omega(period) / k * 0.5 * (1.0 + 2.0 * kd / math.sinh(2.0 * kd))

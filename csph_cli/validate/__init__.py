@@ -1,0 +1,1 @@
+"""Validations: whole workflows that run cases and measure them against references."""

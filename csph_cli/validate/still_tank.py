@@ -1,0 +1,81 @@
+"""`csph validate still_tank`: a closed tank at rest stays at rest, hydrostatic, watertight."""
+
+import math
+from pathlib import Path
+
+import numpy as np
+import xarray as xr
+import yaml
+
+from ..case import CaseLoader, case_from_dict
+from ..output import write_json, write_text
+from ..runner import run_case
+from .report import figure, markdown_table, metric, save, text_table
+
+CASE_FILE = Path(__file__).resolve().parents[2] / "cases" / "still_tank.yaml"
+SETTLED_FRACTION = 0.25  # average the gauges over the last quarter of the run
+
+
+def run_still_tank(out: Path, spacing: float | None = None, end: float | None = None,
+                   echo=print) -> dict:
+    data = yaml.load(CASE_FILE.read_text(), Loader=CaseLoader)
+    if spacing:
+        data["fluid"]["spacing"] = spacing
+    if end:
+        data["time"]["end"] = end
+    data["output"] = {"dir": str(out / "run")}
+    case = case_from_dict(data, source=str(CASE_FILE))
+    out.mkdir(parents=True, exist_ok=True)
+    run = run_case(case)
+    s = run.summary
+    d, g, rho0 = case.fluid.depth, case.gravity, case.fluid.density
+    walls = np.asarray(case.geometry.walls[0])
+    x_lo, x_hi = walls[:, 0].min(), walls[:, 0].max()
+    p = run.model.particles()
+    fluid = p["kind"] == 0
+    xs, zs = p["x"][fluid], p["z"][fluid]
+    through = int(np.sum((xs <= x_lo) | (xs >= x_hi) | (zs <= 0.0))) + s["n_retired"]
+    speed = np.hypot(p["u"][fluid], p["w"][fluid]).max()
+    with xr.open_dataset(run.out_dir / "gauges.nc") as ds:
+        gauges = ds.load()
+    t = gauges["time"].values
+    late = t >= (1 - SETTLED_FRACTION) * t[-1]
+    p_gauge = next(gg for gg in case.gauges.points if gg.kind == "pressure")
+    p_bed = float(np.mean(gauges[f"{p_gauge.name}_p"].values[late]))
+    eta_name = next(gg.name for gg in case.gauges.points if gg.kind == "surface")
+    eta = gauges[eta_name].values
+    drift = float(np.mean(eta[late]) - eta[0])
+    metrics = {
+        "bed_pressure": metric(p_bed, rho0 * g * d, "Pa",
+                               f"time mean over the last {SETTLED_FRACTION:.0%} at z = "
+                               f"{p_gauge.z} m; reference rho g d"),
+        "bed_pressure_at_gauge_depth": metric(p_bed, rho0 * g * (d - p_gauge.z), "Pa",
+                                              "reference rho g (d - z_gauge)"),
+        "velocity_noise": metric(float(speed / math.sqrt(g * d)), None, "of sqrt(g d)",
+                                 "max |u| over the fluid at the end"),
+        "wall_penetration": metric(through, None, "particles",
+                                   "fluid outside the tank or retired; must be 0"),
+        "surface_drift": metric(drift, None, "m", "surface level, settled mean minus start"),
+    }
+    rows = [[k, v["value"], v["reference"], v["error_percent"], v["note"]]
+            for k, v in metrics.items()]
+    header = ["metric", "value", "reference", "error %", "note"]
+    echo(text_table(header, rows))
+    fig, axes = figure(2, 1, figsize=(8, 5), sharex=True)
+    axes[0].plot(t, gauges[f"{p_gauge.name}_p"].values, lw=0.6)
+    axes[0].axhline(rho0 * g * (d - p_gauge.z), color="k", ls="--")
+    axes[0].set_ylabel("pressure (Pa)")
+    axes[1].plot(t, eta)
+    axes[1].set_ylabel("surface (m)")
+    axes[1].set_xlabel("t (s)")
+    save(fig, out / "still_tank.png")
+    result = {"case": "still_tank", "spacing": case.fluid.spacing, "metrics": metrics,
+              "run": {k: s[k] for k in ("n_fluid", "n_boundary", "steps", "t_end",
+                                        "wall_time_s", "particle_steps_per_s")}}
+    write_json(out / "validation.json", result)
+    write_text(out / "report.md", "\n".join([
+        "# Validation: a still tank", "",
+        f"Tank {x_hi - x_lo:g} m, depth {d} m, dx {case.fluid.spacing} m, {s['t_end']:.2f} s "
+        f"simulated in {s['wall_time_s']:.1f} s wall ({s['n_fluid']} fluid particles).", "",
+        markdown_table(header, rows), "", "![gauges](still_tank.png)", ""]))
+    return result

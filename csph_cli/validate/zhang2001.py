@@ -1,0 +1,280 @@
+"""`csph validate zhang2001`: the paper's Table 2 and Figure 4, with error against run time.
+
+Runs cases/zhang2001.yaml (Zhang, Cornett & Li 2001, test 1) with extra gauges: a row of surface
+gauges over the first wave length from the wall and a column of velocity gauges at the first
+node. In the clean window (see `analysis.standing.clean_window`) it measures the free-surface
+profiles at a crest at the wall and half a period later against eq. (19), the nodes and
+antinodes of the envelope, the wave length formed, and the maximum horizontal velocity at the
+first node against the experiment, the paper's models and linear theory.
+"""
+
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+import xarray as xr
+import yaml
+
+from ..analysis import standing as st
+from ..analysis import theory
+from ..case import CaseLoader, case_from_dict
+from ..output import write_json, write_text
+from ..runner import run_case
+from .report import figure, markdown_table, metric, save, text_table
+
+CASE_FILE = Path(__file__).resolve().parents[2] / "cases" / "zhang2001.yaml"
+U_EXPERIMENT, U_RANS_VOF, U_PAPER = 0.37, 0.38, 0.3651
+L_PAPER = 2.7
+Z_BELOW_SWL = 0.40  # "40 cm depth" read as 0.40 m below still water (see the report)
+PROFILE_STEP = 0.05
+SAMPLE_EVERY = 0.02
+
+
+def case_data(case_file: Path = CASE_FILE) -> dict:
+    return yaml.load(Path(case_file).read_text(), Loader=CaseLoader)
+
+
+def flume_facts(data: dict) -> dict:
+    """Wall position, paddle position, depth and the waves of the case."""
+    wm = data["geometry"]["wavemaker"]
+    wall_x = max(p[0] for line in data["geometry"]["walls"] for p in line)
+    d, period = data["fluid"]["depth"], wm["period"]
+    length = theory.wavelength(period, d)
+    return {"wall_x": wall_x, "paddle_x": wm["x"], "flume_length": wall_x - wm["x"],
+            "depth": d, "period": period, "height": wm["height"],
+            "ramp": wm.get("ramp", 2 * period), "L": length}
+
+
+def validation_case(spacing: float | None, out: Path, end: float | None = None,
+                    case_file: Path = CASE_FILE):
+    """The shipped case with the validation's gauges, no frames, output under out/run."""
+    data = case_data(case_file)
+    f = flume_facts(data)
+    dx = spacing or data["fluid"]["spacing"]
+    data["fluid"]["spacing"] = dx
+    if end is not None:
+        data["time"]["end"] = end
+    data["output"] = {"dir": str(out / "run")}
+    reach = 1.15 * f["L"]
+    xs = np.arange(1.5 * dx, reach, PROFILE_STEP)
+    points = [{"name": f"eta_p{k:03d}", "kind": "surface", "x": float(f["wall_x"] - x)}
+              for k, x in enumerate(xs)]
+    x_node = f["wall_x"] - 0.25 * f["L"]
+    zs = np.arange(0.05, f["depth"] - 0.04, 0.05)
+    points += [{"name": f"u_node_{k:02d}", "kind": "velocity", "x": float(x_node),
+                "z": float(z)} for k, z in enumerate(zs)]
+    data["gauges"] = {"every": SAMPLE_EVERY, "points": points}
+    return case_from_dict(data, source=str(case_file)), f
+
+
+def analyse(gauges: xr.Dataset, f: dict) -> dict:
+    """Every number of the validation, from the gauge series of one run."""
+    period, d, height, length = f["period"], f["depth"], f["height"], f["L"]
+    omega, k = 2 * math.pi / period, 2 * math.pi / length
+    t_lo, t_hi = st.clean_window(f["flume_length"], length, period, d, f["ramp"])
+    t = gauges["time"].values
+    t_hi = min(t_hi, float(t[-1]))
+    clean = t_hi - t_lo >= period
+    if not clean:  # a run too short for the clean window: measure its last two periods, flagged
+        t_lo, t_hi = max(0.0, float(t[-1]) - 2 * period), float(t[-1])
+    win = (t >= t_lo) & (t <= t_hi)
+    names = sorted(v for v in gauges.data_vars if v.startswith("eta_p"))
+    X = np.array([f["wall_x"] - gauges[v].attrs["gauge_x"] for v in names])
+    eta = np.column_stack([gauges[v].values for v in names])
+    mean, amp, phase = st.harmonic_fit(t[win], eta[win], omega)
+
+    # nodes and antinodes of the envelope, against linear theory's L/4, 3L/4 and L/2, L
+    minima, maxima = st.local_extrema(X, amp, "min"), st.local_extrema(X, amp, "max")
+    node1, node2 = st.nearest(minima, 0.25 * length), st.nearest(minima, 0.75 * length)
+    anti1 = st.nearest(maxima, 0.5 * length)
+    formed = 2.0 * (node2 - node1) if math.isfinite(node1 + node2) else math.nan
+
+    # profiles at a crest at the wall and half a period later, about each gauge's mean level
+    crests = st.phase_times(phase[0], omega, t_lo, t_hi - 0.5 * period)
+    profiles = {}
+    if crests.size:
+        for label, when in (("crest", crests[0]), ("trough", crests[0] + 0.5 * period)):
+            i = int(np.argmin(np.abs(t - when)))
+            sign = 1.0 if label == "crest" else -1.0
+            measured = eta[i] - mean
+            exact = theory.standing_wave_eta(X, 0.0, height, period, d) * sign
+            first = X <= length
+            profiles[label] = {"time": float(t[i]), "X": X, "measured": measured,
+                               "theory": exact,
+                               "rms_over_2H": st.relative_rms(measured[first], exact[first],
+                                                              2 * height)}
+
+    # maximum horizontal velocity at the first node, over depth
+    unames = sorted(v for v in gauges.data_vars if v.startswith("u_node_") and v.endswith("_u"))
+    z = np.array([gauges[v].attrs["gauge_z"] for v in unames])
+    umax = np.array([np.nanmax(np.abs(gauges[v].values[win])) for v in unames])
+    _, uamp, _ = st.harmonic_fit(t[win], np.column_stack([gauges[v].values for v in unames])[win],
+                                 omega)
+    z_target = d - Z_BELOW_SWL
+    j = int(np.argmin(np.abs(z - z_target)))
+    u_linear = theory.standing_wave_u_amplitude(0.25 * length, z, height, period, d)
+    wall_amp = float(amp[0])
+    m = {
+        "U_node_max": metric(float(umax[j]), U_EXPERIMENT, "m/s",
+                             f"max |u| at x = L/4 from the wall, z = {z[j]:.2f} m "
+                             f"({d - z[j]:.2f} m below still water)"),
+        "U_node_first_harmonic": metric(float(uamp[j]), U_EXPERIMENT, "m/s",
+                                        "amplitude of the period-T harmonic of u there"),
+        "U_linear_theory_same_point": metric(float(u_linear[j]), U_EXPERIMENT, "m/s"),
+        "surface_rms_crest": metric(profiles.get("crest", {}).get("rms_over_2H", math.nan),
+                                    None, "of 2H", "RMS(eta - eq. 19) over 0 <= X <= L / 2H"),
+        "surface_rms_trough": metric(profiles.get("trough", {}).get("rms_over_2H", math.nan),
+                                     None, "of 2H", "half a period after the crest"),
+        "node1_position": metric(node1, 0.25 * length, "m", "from the wall; reference L/4"),
+        "node2_position": metric(node2, 0.75 * length, "m", "from the wall; reference 3L/4"),
+        "antinode1_position": metric(anti1, 0.5 * length, "m", "from the wall; reference L/2"),
+        "wavelength_formed": metric(formed, length, "m",
+                                    f"2 x node spacing; linear dispersion {length:.3f} m, "
+                                    f"the paper {L_PAPER} m"),
+        "wall_amplitude": metric(wall_amp, height, "m",
+                                 "standing amplitude at the wall; eq. (19) gives H"),
+        "mean_level_offset": metric(float(np.nanmean(mean)), None, "m",
+                                    "mean surface in the window minus the still level"),
+    }
+    return {"metrics": m, "window": [t_lo, t_hi], "window_clean": clean,
+            "profiles": profiles, "envelope": {"X": X, "amplitude": amp},
+            "node_velocity": {"z": z, "max": umax, "first_harmonic": uamp, "linear": u_linear},
+            "k": k, "L": length}
+
+
+def table2_rows(metrics: dict, label: str) -> list[list]:
+    u, lin = metrics["U_node_max"]["value"], metrics["U_linear_theory_same_point"]["value"]
+    return [["experiment, Zhang et al. 2001", U_EXPERIMENT, "-"],
+            ["RANS-VOF, Yeganeh-Bakhtiary et al. 2010", U_RANS_VOF,
+             f"{100 * (U_RANS_VOF - U_EXPERIMENT) / U_EXPERIMENT:+.2f} %"],
+            ["CSPH, the paper", U_PAPER, f"{100 * (U_PAPER - U_EXPERIMENT) / U_EXPERIMENT:+.2f} %"],
+            ["linear standing-wave theory, same point", lin,
+             f"{100 * (lin - U_EXPERIMENT) / U_EXPERIMENT:+.2f} %"],
+            [label, u, f"{100 * (u - U_EXPERIMENT) / U_EXPERIMENT:+.2f} %"]]
+
+
+def figures(result: dict, gauges: xr.Dataset, f: dict, out: Path) -> list[str]:
+    files = []
+    H = f["height"]
+    fig, axes = figure(2, 1, figsize=(8, 6), sharex=True)
+    for ax, label in zip(axes, ("crest", "trough"), strict=True):
+        p = result["profiles"].get(label)
+        if p is None:
+            continue
+        ax.plot(p["X"], p["measured"], "o-", ms=3, label="csph")
+        ax.plot(p["X"], p["theory"], "k--", label="eq. (19), linear theory")
+        ax.set_ylabel("eta (m)")
+        ax.set_title(f"{label} at the wall, t = {p['time']:.2f} s "
+                     f"(RMS {100 * p['rms_over_2H']:.1f} % of 2H)")
+        ax.axvline(f["L"], color="0.7", lw=0.8)
+        ax.legend(loc="upper right")
+    axes[-1].set_xlabel("distance from the wall X (m)")
+    save(fig, out / "surface_profiles.png")
+    files.append("surface_profiles.png")
+
+    env = result["envelope"]
+    fig, ax = figure(figsize=(8, 3.5))
+    ax.plot(env["X"], env["amplitude"], "o-", ms=3, label="csph: period-T amplitude")
+    ax.plot(env["X"], H * np.abs(np.cos(result["k"] * env["X"])), "k--", label="H |cos kX|")
+    ax.set_xlabel("distance from the wall X (m)")
+    ax.set_ylabel("amplitude (m)")
+    ax.legend()
+    save(fig, out / "envelope.png")
+    files.append("envelope.png")
+
+    nv = result["node_velocity"]
+    fig, ax = figure(figsize=(5, 5))
+    ax.plot(nv["max"], nv["z"], "o-", label="csph: max |u| in the window")
+    ax.plot(nv["first_harmonic"], nv["z"], "s:", ms=4, label="csph: period-T amplitude")
+    ax.plot(nv["linear"], nv["z"], "k--", label="linear theory")
+    d = f["depth"]
+    ax.plot([U_EXPERIMENT] * 2, [d - 0.40, 0.40], "r*", ms=12,
+            label="experiment 0.37 m/s at '40 cm' (both readings)")
+    ax.axhline(d, color="b", lw=0.8)
+    ax.set_xlabel("max horizontal velocity at the first node (m/s)")
+    ax.set_ylabel("z above the bed (m)")
+    ax.legend(fontsize=8)
+    save(fig, out / "node_velocity.png")
+    files.append("node_velocity.png")
+
+    t = gauges["time"].values
+    fig, axes = figure(2, 1, figsize=(9, 5), sharex=True)
+    axes[0].plot(t, gauges["eta_p000"].values)
+    axes[0].set_ylabel("eta at the wall (m)")
+    j = int(np.argmin(np.abs(nv["z"] - (d - Z_BELOW_SWL))))
+    axes[1].plot(t, gauges[f"u_node_{j:02d}_u"].values)
+    axes[1].set_ylabel(f"u at the node, z = {nv['z'][j]:.2f} m")
+    axes[1].set_xlabel("t (s)")
+    for ax in axes:
+        ax.axvspan(*result["window"], color="0.9")
+    save(fig, out / "gauges.png")
+    files.append("gauges.png")
+    return files
+
+
+def run_one(spacing: float | None, out: Path, end: float | None = None, progress: bool = False,
+            echo=print) -> dict:
+    """Run, measure and report the validation at one spacing; returns validation.json's data."""
+    out.mkdir(parents=True, exist_ok=True)
+    case, f = validation_case(spacing, out, end)
+    run = run_case(case, progress=progress)
+    s = run.summary
+    if s["status"] != "ok":
+        raise RuntimeError(f"the validation run stopped: {s['status']} ({s.get('diagnosis')})")
+    with xr.open_dataset(run.out_dir / "gauges.nc") as ds:
+        gauges = ds.load()
+    result = analyse(gauges, f)
+    files = figures(result, gauges, f, out)
+    dx = case.fluid.spacing
+    label = f"csph, dx {dx:g} m ({s['wall_time_s']:.0f} s wall, {s['threads']} threads)"
+    rows = table2_rows(result["metrics"], label)
+    data = {"case": "zhang2001", "spacing": dx, "run": {k: s[k] for k in (
+        "n_fluid", "n_boundary", "steps", "t_end", "wall_time_s", "particle_steps_per_s",
+        "threads")}, "window_s": result["window"], "window_clean": result["window_clean"],
+        "metrics": result["metrics"],
+        "figures": files}
+    write_json(out / "validation.json", data)
+    write_text(out / "report.md", report_text(data, rows, result, f))
+    echo(text_table(["method", "U (m/s)", "error vs experiment"], rows))
+    return data
+
+
+def report_text(data: dict, rows: list[list], result: dict, f: dict) -> str:
+    m = data["metrics"]
+    r = data["run"]
+    lo, hi = data["window_s"]
+    lines = [
+        "# Validation: Zhang, Cornett & Li (2001), test 1", "",
+        f"T {f['period']} s, H {f['height']} m, d {f['depth']} m, flume {f['flume_length']} m, "
+        f"dx {data['spacing']} m: {r['n_fluid']} fluid + {r['n_boundary']} boundary particles, "
+        f"{r['steps']} steps to t = {r['t_end']:.2f} s in {r['wall_time_s']:.0f} s wall "
+        f"({r['particle_steps_per_s']:.3g} particle-steps/s, {r['threads']} threads).", "",
+        "## Time window",
+        f"Measured over {lo:.2f} s to {hi:.2f} s. The full-height waves leave the paddle when the "
+        f"{f['ramp']} s ramp ends and travel at the linear group velocity c_g = "
+        f"{theory.group_velocity(f['period'], f['depth']):.3f} m/s; the standing wave stands "
+        "within one wave length L of the wall once their reflection has come back that far "
+        "(ramp + (W + L)/c_g), and the paddle's re-reflection of the reflected train (its ramp "
+        "midpoint, leaving at ramp/2) spoils it from (ramp/2 + (3W - L)/c_g), W the "
+        "paddle-to-wall distance."
+        + ("" if data["window_clean"] else " **This run ended before a clean window of one "
+           "period: its last two periods were measured instead, and the numbers below are not "
+           "a validation.**"), "",
+        "## Table 2: maximum horizontal orbital velocity at the first node", "",
+        markdown_table(["method", "U (m/s)", "error vs experiment"], rows), "",
+        "\"40 cm depth\" is read as 0.40 m below still water (z = "
+        f"{f['depth'] - Z_BELOW_SWL:.2f} m); `node_velocity.png` shows the maximum over the whole "
+        "depth, so the reader can see where 0.37 m/s sits. Linear theory gives 0.37 m/s only "
+        "about 0.10 m below still water.", "",
+        "## Surface, nodes and wave length", "",
+        markdown_table(["metric", "csph", "reference", "error %", "note"],
+                       [[k, v["value"], v["reference"], v["error_percent"], v["note"]]
+                        for k, v in m.items()]), "",
+        "![surface profiles](surface_profiles.png)", "", "![envelope](envelope.png)", "",
+        "![velocity at the node](node_velocity.png)", "", "![gauges](gauges.png)", ""]
+    return "\n".join(lines)
+
+
+def progress_wanted() -> bool:
+    return sys.stderr.isatty()

@@ -1,0 +1,118 @@
+"""The validation's measuring code on exactly known waves, and one short run of each validation."""
+
+import json
+import math
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from csph_cli.analysis import standing as st
+from csph_cli.analysis import theory
+from csph_cli.validate import zhang2001 as zh
+from csph_cli.validate.convergence import observed_order
+
+
+def synthetic_gauges(tmp_path, offset=-0.004, noise=0.0):
+    """Gauge series of an exact linear standing wave, laid out as the validation's gauges."""
+    case, f = zh.validation_case(0.02, tmp_path)
+    omega, k = 2 * math.pi / f["period"], 2 * math.pi / f["L"]
+    t = np.arange(0.0, 14.0 + 1e-9, zh.SAMPLE_EVERY)
+    rng = np.random.default_rng(0)
+    data = {}
+    for g in case.gauges.points:
+        X = f["wall_x"] - g.x
+        if g.kind == "surface":
+            eta = theory.standing_wave_eta(X, t, f["height"], f["period"], f["depth"]) + offset
+            data[g.name] = xr.DataArray(eta + noise * rng.standard_normal(t.size), dims="time",
+                                        attrs={"gauge_x": g.x})
+        elif g.kind == "velocity":
+            u, w = theory.standing_wave_velocity(X, g.z, t, f["height"], f["period"],
+                                                 f["depth"])
+            for comp, v in (("u", u), ("w", w)):
+                data[f"{g.name}_{comp}"] = xr.DataArray(v, dims="time",
+                                                        attrs={"gauge_x": g.x, "gauge_z": g.z})
+    assert omega > 0 and k > 0
+    return xr.Dataset(data, coords={"time": t}), f
+
+
+def test_window_from_group_velocity():
+    cg = theory.group_velocity(1.4, 0.65)
+    # c_g = n L / T with L = 2.7588 m, kd = 1.4804, n = (1 + 2kd / sinh 2kd) / 2 = 0.6537
+    assert cg == pytest.approx(0.6537 * 2.7588 / 1.4, abs=0.001)
+    lo, hi = st.clean_window(5.4, 2.76, 1.4, 0.65, 2.8)
+    assert lo == pytest.approx(2.8 + (5.4 + 2.76) / cg)
+    assert hi == pytest.approx(1.4 + (3 * 5.4 - 2.76) / cg)
+    assert hi - lo > 1.4
+
+
+def test_harmonic_fit_recovers_amplitude_phase_mean():
+    t = np.linspace(0, 7, 351)
+    y = 0.3 + 0.05 * np.cos(2 * t - 0.7)
+    mean, amp, phase = st.harmonic_fit(t, y, 2.0)
+    assert (mean[0], amp[0], phase[0]) == pytest.approx((0.3, 0.05, 0.7), abs=1e-12)
+
+
+def test_extrema_are_refined_between_samples():
+    x = np.linspace(0, 3, 31)
+    y = np.abs(np.cos(2 * math.pi / 2.76 * x))
+    assert st.local_extrema(x, y, "min") == pytest.approx([0.69, 2.07], abs=0.01)
+    assert st.nearest(st.local_extrema(x, y, "max"), 1.38) == pytest.approx(1.38, abs=0.02)
+
+
+def test_exact_standing_wave_gives_zero_error(tmp_path):
+    gauges, f = synthetic_gauges(tmp_path)
+    r = zh.analyse(gauges, f)
+    m = r["metrics"]
+    assert r["window_clean"]
+    assert m["surface_rms_crest"]["value"] < 1e-3 and m["surface_rms_trough"]["value"] < 1e-3
+    L = f["L"]
+    assert m["node1_position"]["value"] == pytest.approx(L / 4, abs=0.01)
+    assert m["node2_position"]["value"] == pytest.approx(3 * L / 4, abs=0.01)
+    assert m["antinode1_position"]["value"] == pytest.approx(L / 2, abs=0.03)
+    assert m["wavelength_formed"]["value"] == pytest.approx(L, abs=0.02)
+    assert m["wall_amplitude"]["value"] == pytest.approx(f["height"], rel=0.01)
+    assert m["mean_level_offset"]["value"] == pytest.approx(-0.004, abs=1e-9)
+    # the gauge at 0.40 m below still water sits at z = 0.25: linear theory 0.226 m/s
+    lin = m["U_linear_theory_same_point"]["value"]
+    assert lin == pytest.approx(0.226, abs=0.002)
+    assert m["U_node_max"]["value"] == pytest.approx(lin, rel=0.01)
+    assert m["U_node_max"]["error_percent"] == pytest.approx(100 * (lin - 0.37) / 0.37,
+                                                             rel=0.02)
+
+
+def test_noisy_wave_still_measured(tmp_path):
+    gauges, f = synthetic_gauges(tmp_path, noise=0.005)
+    m = zh.analyse(gauges, f)["metrics"]
+    assert m["surface_rms_crest"]["value"] == pytest.approx(0.005 / 0.18, rel=0.5)
+    assert m["node1_position"]["value"] == pytest.approx(f["L"] / 4, abs=0.05)
+
+
+def test_observed_order_of_a_power_law():
+    dx = [0.04, 0.03, 0.02]
+    assert observed_order(dx, [5 * d ** 1.5 for d in dx]) == pytest.approx(1.5)
+
+
+def test_zhang_validation_end_to_end_short(tmp_path):
+    """A coarse, short run through the whole workflow: files and every metric written."""
+    out = tmp_path / "zh"
+    data = zh.run_one(0.065, out, end=3.0, echo=lambda *a: None)
+    assert not data["window_clean"]
+    saved = json.loads((out / "validation.json").read_text())
+    for key in ("U_node_max", "surface_rms_crest", "node1_position", "wavelength_formed"):
+        assert set(saved["metrics"][key]) >= {"value", "reference", "error_percent"}
+    assert math.isfinite(saved["metrics"]["U_node_max"]["value"])
+    for name in ["report.md", *saved["figures"]]:
+        assert (out / name).exists()
+    assert "Table 2" in (out / "report.md").read_text()
+
+
+def test_still_tank_validation_end_to_end_short(tmp_path):
+    from csph_cli.validate.still_tank import run_still_tank
+
+    r = run_still_tank(tmp_path / "st", spacing=0.05, end=1.0, echo=lambda *a: None)
+    m = r["metrics"]
+    assert m["wall_penetration"]["value"] == 0
+    assert m["velocity_noise"]["value"] < 0.2
+    assert abs(m["bed_pressure_at_gauge_depth"]["error_percent"]) < 15
+    assert (tmp_path / "st" / "report.md").exists()
