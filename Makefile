@@ -8,7 +8,7 @@ CASE ?= cases/slope_2to1.yaml
 SPACING ?=
 SPACING_ARG := $(if $(SPACING),--spacing $(SPACING),)
 
-.PHONY: run test lint bench validate check-cases clean
+.PHONY: run test lint bench validate sweep check-cases clean
 
 $(BIN)/activate:
 	$(PYTHON) -m venv $(VENV)
@@ -42,6 +42,15 @@ validate: $(VENV)/.installed
 	$(BIN)/csph validate zhang2001
 	$(BIN)/csph validate zhang2001 --spacings $(VALIDATE_SPACINGS) --out runs/validate/convergence
 	$(BIN)/csph validate still_tank
+
+# the breakwater-slope study: the three cases two at a time (one thread each), then the report.
+# `make sweep SPACING=0.02` runs a quick, coarser sweep into runs/dx0.02/.
+SLOPES := vertical 1to2 2to1
+SWEEP_DIR := $(if $(SPACING),runs/dx$(SPACING),runs)
+sweep: $(VENV)/.installed
+	printf '%s\n' $(SLOPES) | xargs -P 2 -I{} $(BIN)/csph run cases/slope_{}.yaml --quiet \
+		--threads 1 $(SPACING_ARG) --out $(SWEEP_DIR)/slope_{}
+	$(BIN)/csph compare $(foreach s,$(SLOPES),$(SWEEP_DIR)/slope_$(s)) --out $(SWEEP_DIR)/slopes
 
 check-cases: $(VENV)/.installed
 	for c in cases/*.yaml; do $(BIN)/csph check $$c > /dev/null || exit 1; done

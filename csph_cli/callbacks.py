@@ -109,3 +109,47 @@ class Progress:
             self._bar.update(self._task, completed=sim.model.t, info=self.info(sim))
             self._bar.stop()
 
+
+
+class StreamingAverage:
+    """Period average of the fluid velocity on a regular grid over [start, start + periods T],
+    sampled `samples_per_period` times a period (the paper's time-and-space average)."""
+
+    samples_per_period = 200
+
+    def __init__(self, model: Model, start: float, periods: float, period: float, cell: float,
+                 box: tuple[float, float, float, float]):
+        import numpy as np
+
+        self.model = model
+        self.start, self.stop = start, start + periods * period
+        self.interval = period / self.samples_per_period
+        self.cell = cell
+        self.x0, x1, self.z0, z1 = box
+        nx = max(1, int(math.ceil((x1 - self.x0) / cell)))
+        nz = max(1, int(math.ceil((z1 - self.z0) / cell)))
+        self.sum_u = np.zeros((nx, nz))
+        self.sum_w = np.zeros((nx, nz))
+        self.count = np.zeros((nx, nz), dtype=np.int64)
+        self.samples = 0
+        self.period = period
+
+    def __call__(self, sim) -> None:
+        from .model.averaging import accumulate_velocity
+
+        if sim.model.t > self.stop * (1 + 1e-12):
+            return
+        accumulate_velocity(self.model.S, self.x0, self.z0, self.cell, self.sum_u, self.sum_w,
+                            self.count)
+        self.samples += 1
+
+    @property
+    def centres(self):
+        import numpy as np
+
+        nx, nz = self.count.shape
+        return (self.x0 + (np.arange(nx) + 0.5) * self.cell,
+                self.z0 + (np.arange(nz) + 0.5) * self.cell)
+
+    def finalize(self, sim) -> None:
+        pass

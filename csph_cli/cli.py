@@ -137,6 +137,20 @@ def validate(name: str = typer.Argument(..., help="zhang2001 | still_tank"),
 
 
 @app.command()
+def compare(run_dirs: list[Path] = typer.Argument(..., help="finished run folders"),
+            out: Path = typer.Option(Path("runs/slopes"), "--out", help="report folder")):
+    """The breakwater-slope study from finished runs: table, Figure 9, streaming panels."""
+    from .compare import CompareError
+    from .compare import compare as run_compare
+
+    try:
+        run_compare(run_dirs, out, echo=typer.echo)
+    except CompareError as exc:
+        _fail(str(exc))
+    typer.echo(f"report: {out / 'report.md'}")
+
+
+@app.command()
 def bench(threads: int = ThreadsOption,
           sizes: str = typer.Option("10000,40000,160000", "--sizes",
                                     help="particle counts, comma separated"),

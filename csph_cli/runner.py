@@ -12,7 +12,7 @@ import numba
 
 from . import __version__
 from .assemble import build_model
-from .callbacks import FrameOutput, GaugeOutput, Progress, write_frame
+from .callbacks import FrameOutput, GaugeOutput, Progress, StreamingAverage, write_frame
 from .case import Case, resolved_yaml
 from .model.model import Model
 from .output import FrameWriter, GaugeWriter, write_json, write_text
@@ -91,6 +91,15 @@ def run_case(case: Case, out_dir: Path | None = None, progress: bool = True,
                              [scene.bed_level(g["x"]) + dx for g in specs], scene.box[3],
                              0.25 * dx)
         callbacks.append(gauges)
+    streaming = None
+    if case.analysis is not None and case.analysis.steady_streaming is not None:
+        cfg = case.analysis.steady_streaming
+        xmin, xmax, _, _ = scene.box
+        streaming = StreamingAverage(model, cfg.start, cfg.periods,
+                                     case.geometry.wavemaker.period, cfg.cell,
+                                     (xmin, xmax, 0.0, scene.still_level + 0.5 * (
+                                         scene.box[3] - scene.still_level)))
+        callbacks.append(streaming)
     callbacks.append(Progress(case.time.end, console=console, enabled=progress))
 
     sim = Simulation(model, case.time.end, callbacks)
@@ -99,6 +108,12 @@ def run_case(case: Case, out_dir: Path | None = None, progress: bool = True,
     if outcome.status == "unstable":
         # a last look at the particles for inspection, beside the frames written so far
         write_frame(FrameWriter(out / "unstable"), model)
+
+    streaming_info = None
+    if streaming is not None and streaming.samples > 0:
+        from .postprocess import write_streaming
+
+        streaming_info = write_streaming(out, streaming, case, scene.still_level)
 
     particles = model.n * model.step
     summary = {
@@ -112,6 +127,9 @@ def run_case(case: Case, out_dir: Path | None = None, progress: bool = True,
         "diagnosis": outcome.diagnosis or None,
         "finished_at": time.strftime("%Y-%m-%dT%H:%M:%S"), "pid": os.getpid(),
     }
+    if streaming_info is not None:
+        summary["streaming"] = {k: streaming_info[k] for k in (
+            "n_cells", "cell_spacing", "secondary_cell_at_toe", "max_mean_speed")}
     write_json(out / "summary.json", summary)
     return RunResult(summary, out, model, scene)
 

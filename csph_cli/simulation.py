@@ -1,7 +1,8 @@
 """The time loop: a Model, a stop time and callbacks, each answering "is it time?".
 
-Callbacks with an `interval` fire at t = 0 and every interval after, and the model's last step
-before such an instant is shortened to land on it exactly (evenly sampled outputs). Callbacks
+Callbacks with an `interval` fire at t = start (default 0) and every interval after, up to their
+`stop` (default: the end), and the model's last step before such an instant is shortened to land
+on it exactly (evenly sampled outputs). Callbacks
 without one run after every compiled chunk (progress). Between instants the model runs in
 compiled code, at most `chunk_steps` steps at a time so that Ctrl-C and progress stay responsive.
 """
@@ -45,7 +46,8 @@ class Simulation:
 
     def _next_time(self, cb, count: int) -> float:
         # counted, not accumulated: no drift of output instants over long runs
-        return count * cb.interval
+        t = getattr(cb, "start", 0.0) + count * cb.interval
+        return t if t <= getattr(cb, "stop", math.inf) * (1 + 1e-12) else math.inf
 
     def run(self) -> Outcome:
         model = self.model
@@ -86,7 +88,9 @@ class Simulation:
             if due <= t * (1 + 1e-12) + 1e-12:
                 cb(self)
                 # skip instants already passed (an interval shorter than one step)
-                counts[id(cb)] = max(counts[id(cb)] + 1, math.floor(t / cb.interval + 1e-9) + 1)
+                start = getattr(cb, "start", 0.0)
+                counts[id(cb)] = max(counts[id(cb)] + 1,
+                                     math.floor((t - start) / cb.interval + 1e-9) + 1)
 
     def _diagnose(self, result) -> dict:
         m = self.model

@@ -217,6 +217,16 @@ class Gauges(_Model):
         return self
 
 
+class SteadyStreaming(_Model):
+    start: NonNeg  # window start (s)
+    periods: Pos = 1.0  # window length in wave periods
+    cell: Pos  # averaging grid cell size (m)
+
+
+class Analysis(_Model):
+    steady_streaming: SteadyStreaming | None = None
+
+
 class Case(_Model):
     name: Str
     gravity: Pos = 9.81
@@ -226,6 +236,15 @@ class Case(_Model):
     time: Time
     output: Output = Field(default_factory=Output)
     gauges: Gauges | None = None
+    analysis: Analysis | None = None
+
+    @model_validator(mode="after")
+    def _streaming_needs_waves(self) -> Case:
+        if (self.analysis is not None and self.analysis.steady_streaming is not None
+                and self.geometry.wavemaker is None):
+            raise _fail("needs geometry.wavemaker: its period sets the averaging window",
+                        key="analysis.steady_streaming")
+        return self
 
     @field_validator("name")
     @classmethod

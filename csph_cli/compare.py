@@ -1,0 +1,154 @@
+"""`csph compare RUN_DIR ...`: the breakwater-slope study's table and figures from finished runs.
+
+Per run: reflection coefficient from the envelope of the `eta_r*` surface gauges, maximum
+near-bed velocity from the velocity gauges 0.06 m above the bed (the paper's Figure 9: from
+gauges, not frames), the steady-streaming cells (streaming.json), particles and wall time.
+"""
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import xarray as xr
+import yaml
+
+from .analysis import standing as st
+from .analysis.reflection import max_abs_in_window, reflection_from_gauges
+from .analysis.theory import wavelength
+from .case import CaseLoader
+from .output import write_json, write_text
+from .validate.report import figure, markdown_table, save, text_table
+
+NEAR_BED_Z = 0.06
+
+
+class CompareError(ValueError):
+    """A run folder that lacks what the comparison needs."""
+
+
+def load_run(run_dir: Path) -> dict:
+    run_dir = Path(run_dir)
+    needed = ["summary.json", "case.yaml", "gauges.nc"]
+    missing = [n for n in needed if not (run_dir / n).exists()]
+    if missing:
+        raise CompareError(f"{run_dir}: missing {', '.join(missing)} (is it a finished run?)")
+    case = yaml.load((run_dir / "case.yaml").read_text(), Loader=CaseLoader)
+    with xr.open_dataset(run_dir / "gauges.nc") as ds:
+        gauges = ds.load()
+    streaming = None
+    if (run_dir / "streaming.json").exists():
+        streaming = json.loads((run_dir / "streaming.json").read_text())
+    return {"dir": run_dir, "case": case, "gauges": gauges, "streaming": streaming,
+            "summary": json.loads((run_dir / "summary.json").read_text())}
+
+
+def measure(run: dict) -> dict:
+    case, gauges = run["case"], run["gauges"]
+    wm, bw = case["geometry"]["wavemaker"], case["geometry"].get("breakwater")
+    if bw is None:
+        raise CompareError(f"{run['dir']}: the case has no breakwater")
+    period, depth, toe = wm["period"], case["fluid"]["depth"], bw["toe_x"]
+    length = wavelength(period, depth, case.get("gravity", 9.81))
+    t = gauges["time"].values
+    refl = sorted(v for v in gauges.data_vars if v.startswith("eta_r"))
+    xr_ = np.array([gauges[v].attrs["gauge_x"] for v in refl])
+    reach = toe - xr_.min() if refl else 0.0
+    lo, hi = st.clean_window(toe - wm["x"], reach, period, depth, wm["ramp"])
+    hi = min(hi, float(t[-1]))
+    clean = hi - lo >= period
+    if not clean:
+        lo, hi = max(0.0, float(t[-1]) - 2 * period), float(t[-1])
+    eta = np.column_stack([gauges[v].values for v in refl]) if refl else np.zeros((t.size, 0))
+    r = reflection_from_gauges(t, eta, xr_, period, 2 * math.pi / length, lo, hi)
+    bed = sorted(v for v in gauges.data_vars if v.endswith("_u")
+                 and abs(gauges[v].attrs.get("gauge_z", -1) - NEAR_BED_Z) < 1e-9)
+    xb = np.array([gauges[v].attrs["gauge_x"] for v in bed])
+    ub = max_abs_in_window(t, np.column_stack([gauges[v].values for v in bed]), lo, hi) \
+        if bed else np.zeros(0)
+    order = np.argsort(xb)
+    xb, ub = xb[order], ub[order]
+
+    def at(x_target):
+        return float(ub[np.argmin(np.abs(xb - x_target))]) if xb.size else math.nan
+
+    s, sm = run["summary"], run["streaming"] or {}
+    return {"name": case["name"], "slope": bw["slope"], "Kr": r["Kr"],
+            "H_incident": r["H_incident"], "window_s": [lo, hi], "window_clean": clean,
+            "u_bed_toe": at(toe), "u_bed_first_node": at(toe - length / 4),
+            "u_bed_x": xb.tolist(), "u_bed_max": ub.tolist(), "toe_x": toe, "L": length,
+            "max_streaming_speed": sm.get("max_mean_speed", math.nan),
+            "n_cells": sm.get("n_cells"), "cell_spacing": sm.get("cell_spacing", math.nan),
+            "cell_spacing_over_quarter_L": sm.get("cell_spacing_over_quarter_L", math.nan),
+            "secondary_cell_at_toe": sm.get("secondary_cell_at_toe"),
+            "particles": s["n_fluid"] + s["n_boundary"], "wall_time_s": s["wall_time_s"],
+            "spacing": s.get("spacing"), "status": s["status"]}
+
+
+HEADER = ["case", "slope", "Kr", "u_bed toe (m/s)", "u_bed 1st node (m/s)",
+          "max streaming (m/s)", "cells", "spacing/(L/4)", "secondary at toe", "particles",
+          "wall (s)"]
+
+
+def row(m: dict) -> list:
+    return [m["name"], m["slope"], m["Kr"], m["u_bed_toe"], m["u_bed_first_node"],
+            m["max_streaming_speed"], m["n_cells"], m["cell_spacing_over_quarter_L"],
+            {True: "yes", False: "no", None: "-"}[m["secondary_cell_at_toe"]], m["particles"],
+            m["wall_time_s"]]
+
+
+def compare(run_dirs: list[Path], out: Path, echo=print) -> list[dict]:
+    out.mkdir(parents=True, exist_ok=True)
+    runs = [load_run(d) for d in run_dirs]
+    results = [measure(r) for r in runs]
+    rows = [row(m) for m in results]
+    echo(text_table(HEADER, rows))
+    fig, ax = figure(figsize=(7, 4))
+    for m in results:
+        ax.plot(m["toe_x"] - np.array(m["u_bed_x"]), m["u_bed_max"], "o-", ms=3,
+                label=f"{m['name']} ({m['slope']})")
+    ax.axvline(results[0]["L"] / 4, color="0.6", ls="--", label="first node, L/4")
+    ax.set_xlabel("distance from the toe (m)")
+    ax.set_ylabel(f"max |u| {NEAR_BED_Z} m above the bed (m/s)")
+    ax.legend(fontsize=8)
+    save(fig, out / "near_bed_velocity.png")
+    streaming_panels(runs, results, out)
+    write_json(out / "compare.json", {"runs": results})
+    spacing = {m["spacing"] for m in results}
+    write_text(out / "report.md", "\n".join([
+        "# Breakwater slopes: steady streaming, near-bed velocity, reflection", "",
+        f"Runs: {', '.join(str(r['dir']) for r in runs)} (spacing "
+        f"{', '.join(str(s) for s in sorted(spacing))} m).", "",
+        markdown_table(HEADER, rows), "",
+        "Kr = (Hmax - Hmin)/(Hmax + Hmin) from the period-T amplitude of the surface gauges over "
+        "3/4 of a wave length in front of the toe; near-bed velocities are max |u| of the gauges "
+        f"{NEAR_BED_Z} m above the bed; both over the clean window "
+        + "; ".join(f"{m['name']} {m['window_s'][0]:.2f}-{m['window_s'][1]:.2f} s"
+                    + ("" if m["window_clean"] else " (not clean: run too short)")
+                    for m in results) + ".", "",
+        "![near-bed velocity](near_bed_velocity.png)", "",
+        "![streaming at the toe](streaming_panels.png)", ""]))
+    return results
+
+
+def streaming_panels(runs: list[dict], results: list[dict], out: Path) -> None:
+    fig, axes = figure(1, len(runs), figsize=(5 * len(runs), 3.2), squeeze=False)
+    for ax, run, m in zip(axes[0], runs, results, strict=True):
+        path = run["dir"] / "streaming.nc"
+        if not path.exists():
+            ax.set_title(f"{m['name']}: no streaming.nc")
+            continue
+        with xr.open_dataset(path) as ds:
+            x, z = ds["x"].values, ds["z"].values
+            u, w = ds["u_mean"].values, ds["w_mean"].values
+        lo, hi = m["toe_x"] - 0.4 * m["L"], m["toe_x"] + 0.15 * m["L"]
+        sel = (x >= lo) & (x <= hi)
+        X, Z = np.meshgrid(x[sel], z, indexing="ij")
+        sp = np.hypot(u[sel], w[sel])
+        ax.quiver(X, Z, u[sel], w[sel], sp, cmap="viridis")
+        ax.set_xlim(lo, hi)
+        ax.set_ylim(0, run["case"]["fluid"]["depth"] * 1.3)
+        ax.set_title(f"{m['name']} ({m['slope']})")
+        ax.set_xlabel("x (m)")
+    axes[0][0].set_ylabel("z (m)")
+    save(fig, out / "streaming_panels.png")
