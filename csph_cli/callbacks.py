@@ -42,14 +42,19 @@ class GaugeOutput:
                                           [g["kind"] for g in gauges], z_top, scan_step)
         self.flush_wall = flush_wall
         self._last_flush = time.perf_counter()
+        self._volume0 = None  # overtopping: the volume beyond each gauge at the start
 
     def __call__(self, sim) -> None:
         raw = self.sample()
+        if self._volume0 is None:
+            self._volume0 = raw[:, 0].copy()
         values = {}
         for k, g in enumerate(self.gauges):
             name, kind = g["name"], g["kind"]
             if kind == "surface":
                 values[name] = raw[k, 0] - self.still
+            elif kind == "overtopping":
+                values[name] = raw[k, 0] - self._volume0[k]
             elif kind == "velocity":
                 values[name + "_u"], values[name + "_w"] = raw[k, 0], raw[k, 1]
             else:

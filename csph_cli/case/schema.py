@@ -181,7 +181,7 @@ class Output(_Model):
 
 class Gauge(_Model):
     name: Str
-    kind: Literal["surface", "velocity", "pressure"]
+    kind: Literal["surface", "velocity", "pressure", "overtopping"]
     x: Num
     z: Num | None = None
 
@@ -195,9 +195,10 @@ class Gauge(_Model):
 
     @model_validator(mode="after")
     def _z_per_kind(self) -> Gauge:
-        if self.kind == "surface" and self.z is not None:
-            raise _fail("not used by surface gauges", key="z", got=self.z, allowed="x only")
-        if self.kind != "surface" and self.z is None:
+        if self.kind in ("surface", "overtopping") and self.z is not None:
+            raise _fail(f"not used by {self.kind} gauges", key="z", got=self.z,
+                        allowed="x only")
+        if self.kind in ("velocity", "pressure") and self.z is None:
             raise _fail(f"required for {self.kind} gauges", key="z")
         return self
 

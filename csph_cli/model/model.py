@@ -32,7 +32,7 @@ from .state import (
 )
 from .step import STATUS_TEXT, advance
 
-GAUGE_KIND = {"surface": 0, "velocity": 1, "pressure": 2}
+GAUGE_KIND = {"surface": 0, "velocity": 1, "pressure": 2, "overtopping": 3}
 
 
 @dataclass

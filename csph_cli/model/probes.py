@@ -8,7 +8,7 @@ from .cells import cell_coords, row_span
 from .jit import parallel, prange, serial
 from .kernel import cubic_w
 from .params import CELL_REACH, SIGMA, H
-from .state import FLUID, KIND, MASS, RHO, P, U, W, X, Z
+from .state import FLUID, KIND, MASS, RETIRED, RHO, P, U, W, X, Z
 
 
 @serial
@@ -63,12 +63,26 @@ def surface_level(S, prm, cstart, xp, z_lo, z_hi, dz):
     return z_hi
 
 
+@serial
+def volume_beyond(S, xp):
+    """Volume (per metre width) of fluid, in play or retired, lying at x > xp."""
+    total = 0.0
+    for i in range(S.shape[1]):
+        kind = S[KIND, i]
+        if (kind == FLUID or kind == RETIRED) and S[X, i] > xp:
+            total += S[MASS, i] / S[RHO, i]
+    return total
+
+
 @parallel
 def sample_points(S, prm, cstart, xs, zs, kinds, z_hi, dz, out):
     """All gauges at once into out (n_gauges, 2): kind 0 surface level (scanned up from zs),
-    1 velocity (u, w at zs), 2 pressure (p at zs)."""
+    1 velocity (u, w at zs), 2 pressure (p at zs), 3 fluid volume beyond xs."""
     for g in prange(xs.shape[0]):
-        if kinds[g] == 0:
+        if kinds[g] == 3:
+            out[g, 0] = volume_beyond(S, xs[g])
+            out[g, 1] = math.nan
+        elif kinds[g] == 0:
             out[g, 0] = surface_level(S, prm, cstart, xs[g], zs[g], z_hi, dz)
             out[g, 1] = math.nan
         else:

@@ -11,7 +11,7 @@ import xarray as xr
 
 from .atomic import atomic_path
 
-_KINDS = ("surface", "velocity", "pressure")
+_KINDS = ("surface", "velocity", "pressure", "overtopping")
 
 
 def _where(x: float, z: float | None) -> str:
@@ -58,6 +58,8 @@ class GaugeWriter:
             pos = {"gauge_x": x} if z is None else {"gauge_x": x, "gauge_z": z}
             if kind == "surface":
                 specs = [(name, "m", f"free-surface elevation above still water at x={x:g} m")]
+            elif kind == "overtopping":
+                specs = [(name, "m3/m", f"volume per metre width passed over x={x:g} m")]
             elif kind == "velocity":
                 specs = [
                     (f"{name}_u", "m/s", f"horizontal velocity at {_where(x, z)}"),
