@@ -10,12 +10,21 @@ from .output import FrameWriter, GaugeWriter
 class FrameOutput:
     """A VTU frame of all particles every `interval` seconds of simulated time."""
 
-    def __init__(self, writer: FrameWriter, interval: float):
+    def __init__(self, writer: FrameWriter, interval: float, after_write=()):
         self.writer = writer
         self.interval = interval
+        self.after_write = list(after_write)  # e.g. flush the gauges with every frame
 
     def __call__(self, sim) -> None:
         write_frame(self.writer, sim.model)
+        for hook in self.after_write:
+            hook()
+
+    def state(self):
+        return self.writer.state()
+
+    def restore(self, state) -> None:
+        self.writer.restore(state)
 
     def finalize(self, sim) -> None:
         self.writer.close()
@@ -66,6 +75,16 @@ class GaugeOutput:
     def flush(self) -> None:
         self.writer.flush()
         self._last_flush = time.perf_counter()
+
+    def state(self):
+        return {"series": self.writer.state(),
+                "volume0": None if self._volume0 is None else self._volume0.tolist()}
+
+    def restore(self, state) -> None:
+        import numpy as np
+
+        self.writer.restore(state["series"])
+        self._volume0 = None if state["volume0"] is None else np.asarray(state["volume0"])
 
     def finalize(self, sim) -> None:
         self.writer.close()
@@ -156,5 +175,68 @@ class StreamingAverage:
         return (self.x0 + (np.arange(nx) + 0.5) * self.cell,
                 self.z0 + (np.arange(nz) + 0.5) * self.cell)
 
+    def state(self):
+        return {"sum_u": self.sum_u.tolist(), "sum_w": self.sum_w.tolist(),
+                "count": self.count.tolist(), "samples": self.samples}
+
+    def restore(self, state) -> None:
+        import numpy as np
+
+        self.sum_u, self.sum_w = np.asarray(state["sum_u"]), np.asarray(state["sum_w"])
+        self.count = np.asarray(state["count"], dtype=np.int64)
+        self.samples = int(state["samples"])
+
     def finalize(self, sim) -> None:
         pass
+
+
+class Checkpoint:
+    """The full state every `interval` (model arrays, counters, every callback's state), in one
+    file written atomically; `csph run --resume` continues from it. Runs last at an instant, so
+    the outputs of that instant are inside the checkpoint."""
+
+    def __init__(self, path, interval: float, callbacks: list):
+        self.path = path
+        self.interval = interval
+        self.callbacks = callbacks  # the stateful ones, in a fixed order
+
+    def __call__(self, sim) -> None:
+        save_checkpoint(self.path, sim.model, self.callbacks)
+
+    def finalize(self, sim) -> None:
+        pass
+
+
+def save_checkpoint(path, model: Model, callbacks: list) -> None:
+    import json
+
+    import numpy as np
+
+    from .output.atomic import atomic_path
+
+    meta = {"t": model.t, "step": model.step, "n_retired": model.n_retired,
+            "dt_smallest": model.dt_smallest,
+            "callbacks": [cb.state() for cb in callbacks]}
+    with atomic_path(path, path.with_name(path.name + ".tmp.npz")) as tmp:
+        np.savez(tmp, S=model.S, meta=np.array(json.dumps(meta)))
+
+
+class CheckpointMismatch(ValueError):
+    """A checkpoint that belongs to another case or spacing."""
+
+
+def load_checkpoint(path, model: Model, callbacks: list) -> None:
+    import json
+
+    import numpy as np
+
+    with np.load(path) as data:
+        S, meta = data["S"], json.loads(str(data["meta"]))
+    if S.shape != model.S.shape:
+        raise CheckpointMismatch(f"{path}: the checkpoint holds {S.shape[1]} particles, the case "
+                         f"{model.S.shape[1]}: it belongs to another case or spacing")
+    model.S[:] = S
+    model.t, model.step = meta["t"], meta["step"]
+    model.n_retired, model.dt_smallest = meta["n_retired"], meta["dt_smallest"]
+    for cb, state in zip(callbacks, meta["callbacks"], strict=True):
+        cb.restore(state)

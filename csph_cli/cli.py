@@ -52,13 +52,27 @@ def run(case_file: Path = typer.Argument(..., help="YAML case file"),
         spacing: float = typer.Option(None, "--spacing", help="override fluid.spacing"),
         end: float = typer.Option(None, "--end", help="override time.end"),
         threads: int = ThreadsOption,
-        quiet: bool = typer.Option(False, "--quiet", help="no progress line")):
+        quiet: bool = typer.Option(False, "--quiet", help="no progress line"),
+        resume: Path = typer.Option(None, "--resume",
+                                    help="continue the run in this folder from its checkpoint")):
     """Run a case: VTU frames, NetCDF gauges, summary.json, case.yaml."""
     _threads(threads)
-    case, _ = _load(case_file, spacing, end, out)
+    if resume is not None:
+        if out is not None and Path(out) != resume:
+            _fail("--resume: give the run folder once (--resume DIR), without --out")
+        out = resume
+        if not (resume / "checkpoint.npz").exists():
+            _fail(f"--resume: {resume / 'checkpoint.npz'} not found; allowed: the folder of a "
+                  "run with output.checkpoint_every > 0")
+    case, scene = _load(case_file, spacing, end, out)
+    from .callbacks import CheckpointMismatch
     from .runner import run_case
 
-    result = run_case(case, progress=not quiet and sys.stderr.isatty(), console=err)
+    try:
+        result = run_case(case, progress=not quiet and sys.stderr.isatty(), console=err,
+                          resume=resume is not None, scene=scene)
+    except CheckpointMismatch as exc:
+        _fail(f"--resume: {exc}")
     s = result.summary
     line = (f"{case.name}: {s['status']} at t = {s['t_end']:.4g} s, {s['steps']} steps, "
             f"{s['n_fluid']} fluid + {s['n_boundary']} boundary particles, "

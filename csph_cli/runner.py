@@ -12,7 +12,15 @@ import numba
 
 from . import __version__
 from .assemble import build_model
-from .callbacks import FrameOutput, GaugeOutput, Progress, StreamingAverage, write_frame
+from .callbacks import (
+    Checkpoint,
+    FrameOutput,
+    GaugeOutput,
+    Progress,
+    StreamingAverage,
+    load_checkpoint,
+    write_frame,
+)
 from .case import Case, resolved_yaml
 from .model.model import Model
 from .output import FrameWriter, GaugeWriter, write_json, write_text
@@ -65,21 +73,31 @@ def sigterm_as_interrupt():
         signal.signal(signal.SIGTERM, previous)
 
 
+CHECKPOINT = "checkpoint.npz"
+
+
 def run_case(case: Case, out_dir: Path | None = None, progress: bool = True,
-             console=None) -> RunResult:
-    """Build and run a case; writes only the outputs the case asks for, plus summary and case."""
+             console=None, resume: bool = False, scene: Scene | None = None) -> RunResult:
+    """Build and run a case; writes only the outputs the case asks for, plus summary and case.
+
+    resume: continue from `<out>/checkpoint.npz` (written by `output.checkpoint_every`).
+    scene: the case's scene when the caller has already built it.
+    """
     out = Path(out_dir) if out_dir else output_dir(case)
-    scene = build_scene(case)
+    scene = scene or build_scene(case)
     model = build_model(case, scene)
+    if resume and not (out / CHECKPOINT).exists():
+        raise FileNotFoundError(f"{out / CHECKPOINT}: no checkpoint to resume from")
     out.mkdir(parents=True, exist_ok=True)
     case_text = resolved_yaml(case)
     write_text(out / "case.yaml", case_text)
 
     callbacks = []
-    frames = None
+    frames = frame_cb = None
     if case.output.frames_every > 0:
         frames = FrameWriter(out)
-        callbacks.append(FrameOutput(frames, case.output.frames_every))
+        frame_cb = FrameOutput(frames, case.output.frames_every)
+        callbacks.append(frame_cb)
     gauges = None
     if case.gauges is not None:
         specs = gauge_specs(case)
@@ -91,6 +109,8 @@ def run_case(case: Case, out_dir: Path | None = None, progress: bool = True,
                              [scene.bed_level(g["x"]) + dx for g in specs], scene.box[3],
                              0.25 * dx)
         callbacks.append(gauges)
+        if frame_cb is not None:  # the gauge file is rewritten with every frame
+            frame_cb.after_write.append(gauges.flush)
     streaming = None
     if case.analysis is not None and case.analysis.steady_streaming is not None:
         cfg = case.analysis.steady_streaming
@@ -100,15 +120,21 @@ def run_case(case: Case, out_dir: Path | None = None, progress: bool = True,
                                      (xmin, xmax, 0.0, scene.still_level + 0.5 * (
                                          scene.box[3] - scene.still_level)))
         callbacks.append(streaming)
+    stateful = [cb for cb in callbacks if hasattr(cb, "state")]
+    if case.output.checkpoint_every > 0:
+        callbacks.append(Checkpoint(out / CHECKPOINT, case.output.checkpoint_every, stateful))
+    if resume:
+        load_checkpoint(out / CHECKPOINT, model, stateful)
     callbacks.append(Progress(case.time.end, console=console, enabled=progress))
 
-    sim = Simulation(model, case.time.end, callbacks)
+    sim = Simulation(model, case.time.end, callbacks, resumed=resume)
     with sigterm_as_interrupt():
         outcome = sim.run()
     if outcome.status == "unstable":
         # a last look at the particles for inspection, beside the frames written so far
         write_frame(FrameWriter(out / "unstable"), model)
-
+    elif outcome.status == "interrupted" and frames is not None:
+        write_frame(frames, model)  # the state where it stopped, as the last frame
     streaming_info = None
     if streaming is not None and streaming.samples > 0:
         from .postprocess import write_streaming

@@ -35,8 +35,10 @@ class Interrupted(Exception):
 
 
 class Simulation:
-    def __init__(self, model: Model, stop_time: float, callbacks: list, chunk_steps: int = 400):
+    def __init__(self, model: Model, stop_time: float, callbacks: list, chunk_steps: int = 400,
+                 resumed: bool = False):
         self.model = model
+        self.resumed = resumed  # picked up from a checkpoint: instants up to model.t are done
         self.stop_time = stop_time
         self.callbacks = list(callbacks)
         self.chunk_steps = chunk_steps
@@ -53,10 +55,11 @@ class Simulation:
         model = self.model
         scheduled = [cb for cb in self.callbacks if cb.interval]
         every_chunk = [cb for cb in self.callbacks if not cb.interval]
-        counts = {id(cb): 0 for cb in scheduled}
+        counts = {id(cb): self._done(cb) for cb in scheduled}
         start = time.perf_counter()
         try:
-            self._fire_due(scheduled, counts)
+            if not self.resumed:
+                self._fire_due(scheduled, counts)
             while model.t < self.stop_time:
                 target = min([self._next_time(cb, counts[id(cb)]) for cb in scheduled]
                              + [self.stop_time])
@@ -80,6 +83,15 @@ class Simulation:
             for cb in self.callbacks:
                 cb.finalize(self)
         return self.outcome
+
+    def _done(self, cb) -> int:
+        """Instants of cb already handled: none for a fresh run, all up to t when resumed."""
+        if not self.resumed:
+            return 0
+        start = getattr(cb, "start", 0.0)
+        if self.model.t < start:
+            return 0
+        return math.floor((self.model.t - start) / cb.interval + 1e-9) + 1
 
     def _fire_due(self, scheduled, counts) -> None:
         t = self.model.t

@@ -177,6 +177,7 @@ class Time(_Model):
 class Output(_Model):
     dir: Str | None = None  # None means runs/<name>; resolved by the runner, not here
     frames_every: NonNeg = 0.0  # 0 = no frames
+    checkpoint_every: NonNeg = 0.0  # 0 = no checkpoints
 
 
 class Gauge(_Model):

@@ -30,6 +30,14 @@ class FrameWriter:
         """Number of frames written so far."""
         return len(self._entries)
 
+    def state(self) -> list[list]:
+        """What a checkpoint keeps: the (time, file) of every frame so far."""
+        return [[t, f] for t, f in self._entries]
+
+    def restore(self, entries: list[list]) -> None:
+        """Continue a series from a checkpoint; later frames are written over."""
+        self._entries = [(float(t), str(f)) for t, f in entries]
+
     def write(self, time: float, x, z, u, w, pressure, density, ids, kinds) -> Path:
         """Write one frame (2D x-z data embedded at y = 0) and return its path.
 

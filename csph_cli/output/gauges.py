@@ -90,6 +90,16 @@ class GaugeWriter:
             v = values.get(var)
             series.append(math.nan if v is None else float(v))
 
+    def state(self) -> dict:
+        """What a checkpoint keeps: the series so far."""
+        return {"time": list(self._times), "values": {k: list(v) for k, v in
+                                                      self._values.items()}}
+
+    def restore(self, state: dict) -> None:
+        """Continue the series of a checkpoint (samples after it are dropped)."""
+        self._times = [float(t) for t in state["time"]]
+        self._values = {k: [float(v) for v in state["values"][k]] for k in self._values}
+
     def to_dataset(self) -> xr.Dataset:
         """The series so far as an xarray Dataset (what ``flush`` writes)."""
         time = np.asarray(self._times, dtype=np.float64)
