@@ -21,7 +21,8 @@ def physics_of(case: Case, scene: Scene) -> Physics:
         b_tait=tait_b(case.fluid.density, c_ref, sph.gamma), gamma=sph.gamma, alpha=sph.alpha,
         beta=sph.beta, xsph=sph.xsph,
         lj_d=sph.lj.D if sph.lj.D is not None else g * (d + wave_h), lj_n1=sph.lj.n1,
-        lj_n2=sph.lj.n2, cfl=sph.cfl, shepard_every=sph.shepard_every)
+        lj_n2=sph.lj.n2, cfl=sph.cfl, shepard_every=sph.shepard_every,
+        density_diffusion=sph.density_diffusion)
 
 
 def paddle_of(case: Case, scene: Scene) -> Paddle | None:

@@ -215,7 +215,7 @@ def save_checkpoint(path, model: Model, callbacks: list) -> None:
     from .output.atomic import atomic_path
 
     meta = {"t": model.t, "step": model.step, "n_retired": model.n_retired,
-            "dt_smallest": model.dt_smallest,
+            "dt_smallest": model.dt_smallest, "paddle_work": model.paddle_work,
             "callbacks": [cb.state() for cb in callbacks]}
     with atomic_path(path, path.with_name(path.name + ".tmp.npz")) as tmp:
         np.savez(tmp, S=model.S, meta=np.array(json.dumps(meta)))
@@ -238,5 +238,104 @@ def load_checkpoint(path, model: Model, callbacks: list) -> None:
     model.S[:] = S
     model.t, model.step = meta["t"], meta["step"]
     model.n_retired, model.dt_smallest = meta["n_retired"], meta["dt_smallest"]
+    model.paddle_work = meta["paddle_work"]
     for cb, state in zip(callbacks, meta["callbacks"], strict=True):
         cb.restore(state)
+
+
+class StabilityWatch:
+    """After every chunk: fluid that crossed a wall line or got behind the paddle is retired and
+    counted (a leak), and the time-step and density statistics of the run are kept."""
+
+    interval = None
+
+    def __init__(self, model: Model, segments):
+        import numpy as np
+
+        from .model.state import FLUID, ID, KIND, X, Z
+
+        self.model = model
+        self.segments = segments
+        S = model.S
+        n_ids = int(S[ID].max()) + 1
+        self.prev_x = np.zeros(n_ids)
+        self.prev_z = np.zeros(n_ids)
+        fluid = S[KIND] == FLUID
+        ids = S[ID, fluid].astype(np.int64)
+        self.prev_x[ids], self.prev_z[ids] = S[X, fluid], S[Z, fluid]
+        self.leaked_ids: list[int] = []
+        self.chunk_dt: list[float] = []
+        self.density_deviation = 0.0
+        self._t = model.t
+
+    def __call__(self, sim) -> None:
+        import numpy as np
+
+        from .model.state import FLUID, ID, KIND, PADDLE, RETIRED, U, W, X, Z
+        from .scene.geometry import crosses_segments
+
+        m, chunk = self.model, sim.last_chunk
+        if chunk is not None and chunk.steps:
+            self.chunk_dt.append((m.t - self._t) / chunk.steps)
+            self.density_deviation = max(self.density_deviation, chunk.density_deviation)
+        self._t = m.t
+        S = m.S
+        idx = np.flatnonzero(S[KIND] == FLUID)
+        ids = S[ID, idx].astype(np.int64)
+        x, z = S[X, idx], S[Z, idx]
+        bad = crosses_segments(self.prev_x[ids], self.prev_z[ids], x, z, self.segments)
+        paddle = S[KIND] == PADDLE
+        if paddle.any():
+            px, pz = S[X, paddle], S[Z, paddle]
+            lo, hi = np.argmin(pz), np.argmax(pz)
+            within = (z >= pz[lo]) & (z <= pz[hi])
+            x_line = px[lo] + (z - pz[lo]) * (px[hi] - px[lo]) / (pz[hi] - pz[lo])
+            bad |= within & (x < x_line)
+        if bad.any():
+            S[KIND, idx[bad]] = RETIRED
+            S[U, idx[bad]] = 0.0
+            S[W, idx[bad]] = 0.0
+            self.leaked_ids += ids[bad].tolist()
+        self.prev_x[ids], self.prev_z[ids] = x, z
+
+    def summary(self) -> dict:
+        import numpy as np
+
+        return {"n_leaked": len(self.leaked_ids), "leaked_ids": self.leaked_ids[:100],
+                "dt_median_s": float(np.median(self.chunk_dt)) if self.chunk_dt else None,
+                "density_deviation_max": self.density_deviation}
+
+    def state(self):
+        return {"leaked": self.leaked_ids, "chunk_dt": self.chunk_dt,
+                "dev": self.density_deviation, "prev_x": self.prev_x.tolist(),
+                "prev_z": self.prev_z.tolist()}
+
+    def restore(self, state) -> None:
+        import numpy as np
+
+        self.leaked_ids, self.chunk_dt = list(state["leaked"]), list(state["chunk_dt"])
+        self.density_deviation = state["dev"]
+        self.prev_x, self.prev_z = np.asarray(state["prev_x"]), np.asarray(state["prev_z"])
+        self._t = self.model.t
+
+    def finalize(self, sim) -> None:
+        pass
+
+
+class EnergyMonitor:
+    """Kinetic, potential, elastic and wall energy of the fluid, and the paddle's work so far,
+    every `interval`."""
+
+    def __init__(self, model: Model, interval: float):
+        self.model = model
+        self.interval = interval
+        self.rows: list[list[float]] = []
+
+    def __call__(self, sim) -> None:
+        from .model.energy import energies
+
+        m = self.model
+        self.rows.append([m.t, *energies(m.S, m.prm, m.cstart), m.paddle_work])
+
+    def finalize(self, sim) -> None:
+        pass

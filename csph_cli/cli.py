@@ -165,6 +165,18 @@ def compare(run_dirs: list[Path] = typer.Argument(..., help="finished run folder
 
 
 @app.command()
+def stability(out: Path = typer.Option(Path("runs/stability"), "--out", help="report folder"),
+              quick: bool = typer.Option(False, "--quick", help="the reduced matrix, for CI"),
+              threads: int = ThreadsOption):
+    """Run the matrix of stiff and extreme scenes; writes stability.md and stability.json."""
+    _threads(threads)
+    from .stability import stability as run_matrix
+
+    run_matrix(out, quick=quick, echo=typer.echo)
+    typer.echo(f"report: {out / 'stability.md'}")
+
+
+@app.command()
 def bench(threads: int = ThreadsOption,
           sizes: str = typer.Option("10000,40000,160000", "--sizes",
                                     help="particle counts, comma separated"),

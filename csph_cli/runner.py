@@ -14,9 +14,11 @@ from . import __version__
 from .assemble import build_model
 from .callbacks import (
     Checkpoint,
+    EnergyMonitor,
     FrameOutput,
     GaugeOutput,
     Progress,
+    StabilityWatch,
     StreamingAverage,
     load_checkpoint,
     write_frame,
@@ -37,6 +39,7 @@ class RunResult:
     out_dir: Path
     model: Model
     scene: Scene
+    energy: list | None = None  # rows of t, kinetic, potential, elastic, wall, paddle work
 
     @property
     def exit_code(self) -> int:
@@ -77,11 +80,13 @@ CHECKPOINT = "checkpoint.npz"
 
 
 def run_case(case: Case, out_dir: Path | None = None, progress: bool = True,
-             console=None, resume: bool = False, scene: Scene | None = None) -> RunResult:
+             console=None, resume: bool = False, scene: Scene | None = None,
+             energy_every: float = 0.0) -> RunResult:
     """Build and run a case; writes only the outputs the case asks for, plus summary and case.
 
     resume: continue from `<out>/checkpoint.npz` (written by `output.checkpoint_every`).
     scene: the case's scene when the caller has already built it.
+    energy_every: also record the energy budget at this interval (`csph stability`).
     """
     out = Path(out_dir) if out_dir else output_dir(case)
     scene = scene or build_scene(case)
@@ -120,6 +125,12 @@ def run_case(case: Case, out_dir: Path | None = None, progress: bool = True,
                                      (xmin, xmax, 0.0, scene.still_level + 0.5 * (
                                          scene.box[3] - scene.still_level)))
         callbacks.append(streaming)
+    watch = StabilityWatch(model, scene.segments)
+    callbacks.append(watch)
+    energy = None
+    if energy_every > 0:
+        energy = EnergyMonitor(model, energy_every)
+        callbacks.append(energy)
     stateful = [cb for cb in callbacks if hasattr(cb, "state")]
     if case.output.checkpoint_every > 0:
         callbacks.append(Checkpoint(out / CHECKPOINT, case.output.checkpoint_every, stateful))
@@ -148,6 +159,7 @@ def run_case(case: Case, out_dir: Path | None = None, progress: bool = True,
         "t_end": model.t, "wall_time_s": sim.wall_time,
         "particle_steps_per_s": particles / sim.wall_time if sim.wall_time > 0 else 0.0,
         "dt_min_s": model.dt_smallest if model.step else None,
+        **watch.summary(), "paddle_work": model.paddle_work,
         "threads": numba.get_num_threads(), "spacing": scene.spacing,
         "status": outcome.status if outcome.status != "unstable" else outcome.reason,
         "diagnosis": outcome.diagnosis or None,
@@ -157,7 +169,7 @@ def run_case(case: Case, out_dir: Path | None = None, progress: bool = True,
         summary["streaming"] = {k: streaming_info[k] for k in (
             "n_cells", "cell_spacing", "secondary_cell_at_toe", "max_mean_speed")}
     write_json(out / "summary.json", summary)
-    return RunResult(summary, out, model, scene)
+    return RunResult(summary, out, model, scene, energy.rows if energy else None)
 
 
 def read_summary(out_dir: Path) -> dict:

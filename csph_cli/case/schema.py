@@ -168,6 +168,8 @@ class SPH(_Model):
     shepard_every: Annotated[int, Strict(), Field(ge=0)] = 30  # 0 = off
     lj: LennardJones = Field(default_factory=LennardJones)
     cfl: Annotated[float, Strict(), Field(gt=0, le=1)] = 0.3
+    # not in the paper: the density diffusion of Molteni & Colagrossi (2009), delta ~ 0.1
+    density_diffusion: Annotated[float, Strict(), Field(ge=0, le=1)] = 0.0
 
 
 class Time(_Model):

@@ -58,6 +58,7 @@ class Physics:
     shepard_every: int
     rho_tol: float = 0.2
     cell_reach: int = 2  # cells of side 2h / reach; 2 measured faster (docs/performance.md)
+    density_diffusion: float = 0.0  # delta of Molteni & Colagrossi (2009); 0 = the paper
 
     @property
     def dt_acoustic(self) -> float:
@@ -86,6 +87,8 @@ class AdvanceResult:
     bad_index: int
     retired: int
     dt_smallest: float
+    work: float = 0.0  # done by the paddle on the fluid over the chunk (J per metre width)
+    density_deviation: float = 0.0  # largest |rho / rho0 - 1| seen after a step of the chunk
 
     @property
     def ok(self) -> bool:
@@ -130,7 +133,8 @@ class Model:
             lj_d=ph.lj_d, lj_r0=ph.spacing, lj_n1=ph.lj_n1, lj_n2=ph.lj_n2, gx=0.0,
             gz=-ph.gravity, cfl=ph.cfl, cell=cell, xmin=xmin, zmin=zmin, ncx=ncx, ncz=ncz,
             xmax=xmax, zmax=zmax, rho_tol=ph.rho_tol, dt_min=1e-3 * ph.dt_acoustic,
-            shepard_every=ph.shepard_every, cell_reach=ph.cell_reach)
+            shepard_every=ph.shepard_every, cell_reach=ph.cell_reach,
+            delta=ph.density_diffusion)
         if paddle is not None:
             self.prm[pm.PAD_TYPE] = pm.PADDLE_FLAP if paddle.kind == "flap" else pm.PADDLE_PISTON
             self.prm[pm.PAD_X], self.prm[pm.PAD_HZ] = paddle.x, paddle.hinge_z
@@ -145,6 +149,7 @@ class Model:
         self.step = 0
         self.n_retired = 0
         self.dt_smallest = math.inf
+        self.paddle_work = 0.0
         equation_of_state(self.S, n, self.prm)
         if paddle is not None:
             move_paddle(self.S, n, self.prm, 0.0)
@@ -163,7 +168,7 @@ class Model:
 
     def advance(self, t_stop: float, max_steps: int) -> AdvanceResult:
         """Step until t_stop (landing on it exactly) or max_steps; stops early on trouble."""
-        t, step, taken, status, bad, retired, dt_small, swapped = advance(
+        t, step, taken, status, bad, retired, dt_small, swapped, work, dev = advance(
             self.S, self.S2, self.prm, self.cstart, self._cell_of, self._cursor, self._order,
             self.t, t_stop, self.step, max_steps)
         if swapped:  # the state ended in the second buffer: swap the Python references back
@@ -171,7 +176,8 @@ class Model:
         self.t, self.step = t, step
         self.n_retired += retired
         self.dt_smallest = min(self.dt_smallest, dt_small)
-        return AdvanceResult(t, taken, status, bad, retired, dt_small)
+        self.paddle_work += work
+        return AdvanceResult(t, taken, status, bad, retired, dt_small, work, dev)
 
     def particles(self, include_retired: bool = False) -> dict[str, np.ndarray]:
         """Particle fields in id order (copies), for frames and analysis."""

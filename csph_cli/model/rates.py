@@ -5,11 +5,48 @@ import math
 from .cells import cell_coords, row_span
 from .jit import parallel, prange
 from .kernel import cubic_grad_factor, cubic_w
-from .params import ALPHA, BETA, CELL_REACH, ETA2, GX, GZ, LJ_D, LJ_N1, LJ_N2, LJ_R0, SIGMA, XSPH, H
-from .state import AX, AZ, DRHO, DTB, FLUID, KIND, MASS, RETIRED, RHO, VX, VZ, C, P, U, W, X, Z
+from .params import (
+    ALPHA,
+    BETA,
+    C_REF,
+    CELL_REACH,
+    DELTA,
+    ETA2,
+    GX,
+    GZ,
+    LJ_D,
+    LJ_N1,
+    LJ_N2,
+    LJ_R0,
+    SIGMA,
+    XSPH,
+    H,
+)
+from .state import (
+    AX,
+    AZ,
+    DRHO,
+    DTB,
+    FLUID,
+    KIND,
+    MASS,
+    PADDLE,
+    PWR,
+    RETIRED,
+    RHO,
+    VX,
+    VZ,
+    C,
+    P,
+    U,
+    W,
+    X,
+    Z,
+)
 from .terms import (
     artificial_viscosity,
     continuity_term,
+    density_diffusion_term,
     lennard_jones_factor,
     momentum_factor,
     viscous_signal,
@@ -21,14 +58,17 @@ from .terms import (
 def compute_rates(S, n, prm, cstart):
     """Rates D (3), F (4) with (5)-(7), (10) and gravity, U (11) of every fluid particle.
 
-    Writes rows DRHO, AX, AZ, VX, VZ and DTB, the particle's bound on dt before the CFL factor:
-    min(sqrt(h / |F_a|), h / (c_a + max_b |h u_ab . r_ab / (r_ab^2 + eta^2)|)).
+    Writes rows DRHO, AX, AZ, VX, VZ, DTB, the particle's bound on dt before the CFL factor:
+    min(sqrt(h / |F_a|), h / (c_a + max_b |h u_ab . r_ab / (r_ab^2 + eta^2)|)), and PWR, the
+    power the paddle's wall force puts into the particle (for the energy budget).
+    With prm[DELTA] > 0 the density diffusion term (Molteni & Colagrossi 2009) is added to D.
     A gather: each particle writes only its own rows, so the parallel loop has no races.
     """
     h, sigma, eta2 = prm[H], prm[SIGMA], prm[ETA2]
     alpha, beta, eps = prm[ALPHA], prm[BETA], prm[XSPH]
     lj_d, r0, n1, n2 = prm[LJ_D], prm[LJ_R0], prm[LJ_N1], prm[LJ_N2]
     gx, gz = prm[GX], prm[GZ]
+    delta, c_ref = prm[DELTA], prm[C_REF]
     reach = int(prm[CELL_REACH])
     support2 = 4.0 * h * h
     for a in prange(n):
@@ -42,6 +82,7 @@ def compute_rates(S, n, prm, cstart):
         vx = 0.0
         vz = 0.0
         vsig = 0.0
+        power = 0.0
         ix, iz = cell_coords(xa, za, prm)
         for jz in range(iz - reach, iz + reach + 1):
             first, last = row_span(cstart, prm, ix, jz, reach)
@@ -64,6 +105,9 @@ def compute_rates(S, n, prm, cstart):
                     pi_ab = artificial_viscosity(vdotr, r2, h, eta2, rho_bar,
                                                  0.5 * (c_a + S[C, b]), alpha, beta)
                     drho += continuity_term(m_b, grad_f, du, dw, dx, dz)
+                    if delta > 0.0:
+                        drho += density_diffusion_term(delta, h, c_ref, m_b / rho_b, rho_a,
+                                                       rho_b, grad_f, r2, eta2)
                     s = momentum_factor(m_b, p_a, rho_a, S[P, b], rho_b, pi_ab, grad_f)
                     ax += s * dx
                     az += s * dz
@@ -75,9 +119,12 @@ def compute_rates(S, n, prm, cstart):
                     f = lennard_jones_factor(r2, r0, lj_d, n1, n2)
                     ax += f * dx
                     az += f * dz
+                    if kind_b == PADDLE:  # power of the paddle's force, per unit mass
+                        power += f * (dx * S[U, b] + dz * S[W, b])
         ax += gx
         az += gz
         S[DRHO, a] = drho
+        S[PWR, a] = S[MASS, a] * power
         S[AX, a] = ax
         S[AZ, a] = az
         S[VX, a] = ua + eps * vx

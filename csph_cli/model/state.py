@@ -17,10 +17,11 @@ RETIRED = 3
 # carried rows
 X, Z, U, W, RHO, P, MASS, KIND, ID, C, XR, ZR = range(12)
 N_CARRIED = 12
-# scratch rows: values at time n, rates, per-particle time-step bound
+# scratch rows: values at time n, rates, per-particle time-step bound, power the paddle
+# puts into the particle
 X0, Z0, U0, W0, RHO0 = range(12, 17)
-DRHO, AX, AZ, VX, VZ, DTB = range(17, 23)
-NFIELDS = 23
+DRHO, AX, AZ, VX, VZ, DTB, PWR = range(17, 24)
+NFIELDS = 24
 
 
 def new_state(n: int) -> np.ndarray:

@@ -30,6 +30,7 @@ from .state import (
     DTB,
     FLUID,
     KIND,
+    PWR,
     RETIRED,
     RHO,
     RHO0,
@@ -95,14 +96,26 @@ def time_step(S, n, prm):
 
 
 @serial
+def paddle_power(S, n):
+    """Power the paddle puts into the fluid now: sum of the PWR row over the fluid."""
+    total = 0.0
+    for i in range(n):
+        if S[KIND, i] == FLUID:
+            total += S[PWR, i]
+    return total
+
+
+@serial
 def retire_and_watch(S, n, prm):
     """Retire fluid that left the domain box; report the first non-finite or over-dense particle.
 
-    Returns (status, index of the offending particle or -1, number retired now).
+    Returns (status, index of the offending particle or -1, number retired now, the largest
+    |rho / rho0 - 1| of the fluid).
     """
     xmin, xmax, zmin, zmax = prm[XMIN], prm[XMAX], prm[ZMIN], prm[ZMAX]
     rho_ref, tol = prm[RHO_REF], prm[RHO_TOL]
     status, bad, retired = OK, -1, 0
+    largest = 0.0
     for i in range(n):
         if S[KIND, i] != FLUID:
             continue
@@ -117,9 +130,11 @@ def retire_and_watch(S, n, prm):
             S[U, i], S[W, i] = 0.0, 0.0
             retired += 1
             continue
-        if status == OK and abs(rho / rho_ref - 1.0) > tol:
+        dev = abs(rho / rho_ref - 1.0)
+        largest = max(largest, dev)
+        if status == OK and dev > tol:
             status, bad = DENSITY, i
-    return status, bad, retired
+    return status, bad, retired, largest
 
 
 @serial
@@ -129,8 +144,9 @@ def advance(S, S2, prm, cstart, cell_of, cursor, order, t, t_stop, step, max_ste
     The last step is shortened to land exactly on t_stop (so outputs are evenly sampled).
     Particles are sorted by cell at the start of every step; the cell list serves both rate
     evaluations of that step (they move far less than a cell in dt / 2). Returns (t, step,
-    steps taken, status, offending particle, particles retired, smallest CFL dt, S is in S2).
-    Both buffers are swapped each sort; the last flag says which one holds the state.
+    steps taken, status, offending particle, particles retired, smallest CFL dt, S is in S2,
+    work done by the paddle on the fluid, largest |rho / rho0 - 1|). Both buffers are swapped
+    each sort; the flag says which one holds the state.
     """
     n = S.shape[1]
     has_paddle = prm[PAD_TYPE] != PADDLE_NONE
@@ -138,6 +154,7 @@ def advance(S, S2, prm, cstart, cell_of, cursor, order, t, t_stop, step, max_ste
     taken, retired, swapped = 0, 0, False
     dt_smallest = math.inf
     status, bad = OK, -1
+    work, dev_max = 0.0, 0.0
     while t < t_stop and taken < max_steps:
         bin_particles(S, n, prm, cell_of, cursor, cstart, order)
         permute_carried(S, S2, order, n)
@@ -160,6 +177,8 @@ def advance(S, S2, prm, cstart, cell_of, cursor, order, t, t_stop, step, max_ste
             move_paddle(S, n, prm, t + 0.5 * dt)
         equation_of_state(S, n, prm)
         compute_rates(S, n, prm, cstart)
+        if has_paddle:  # midpoint rule, like the step itself
+            work += dt * paddle_power(S, n)
         half_step(S, n, 0.5 * dt)
         final_step(S, n)
         t = t_stop if t + dt >= t_stop else t + dt
@@ -168,11 +187,12 @@ def advance(S, S2, prm, cstart, cell_of, cursor, order, t, t_stop, step, max_ste
         if has_paddle:
             move_paddle(S, n, prm, t)
         equation_of_state(S, n, prm)
-        status, bad, now_retired = retire_and_watch(S, n, prm)
+        status, bad, now_retired, dev = retire_and_watch(S, n, prm)
         retired += now_retired
+        dev_max = max(dev_max, dev)
         if status != OK:
             break
-    return t, step, taken, status, bad, retired, dt_smallest, swapped
+    return t, step, taken, status, bad, retired, dt_smallest, swapped, work, dev_max
 
 
 def empty_like_state(S: np.ndarray) -> np.ndarray:

@@ -44,3 +44,10 @@ def xsph_term(m_b, rho_bar, dv, w_ab):
 def viscous_signal(vdotr, r2, h, eta2):
     """|h u_ab . r_ab / (r_ab^2 + eta^2)|: the viscous term of the time-step rule."""
     return abs(h * vdotr / (r2 + eta2))
+
+
+@kernel
+def density_diffusion_term(delta, h, c_ref, v_b, rho_a, rho_b, grad_f, r2, eta2):
+    """Molteni & Colagrossi (2009): 2 delta h c0 V_b (rho_a - rho_b) r_ab . grad_a W / (r^2 +
+    eta^2), the remedy for the pressure noise of eq. (3); not in the paper (off by default)."""
+    return 2.0 * delta * h * c_ref * v_b * (rho_a - rho_b) * grad_f * r2 / (r2 + eta2)
