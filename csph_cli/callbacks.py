@@ -1,10 +1,19 @@
-"""Things a Simulation does on schedule: frames, gauges, progress."""
+"""Things a Simulation does on schedule: frames, gauges, streaming average, checkpoints,
+the stability watch, the energy budget, progress."""
 
+import json
 import math
 import time
 
+import numpy as np
+
+from .model.averaging import accumulate_velocity
+from .model.energy import energies
 from .model.model import Model
+from .model.state import FLUID, ID, KIND, PADDLE, RETIRED, U, W, X, Z
 from .output import FrameWriter, GaugeWriter
+from .output.atomic import atomic_path
+from .scene.geometry import crosses_segments
 
 
 class FrameOutput:
@@ -81,8 +90,6 @@ class GaugeOutput:
                 "volume0": None if self._volume0 is None else self._volume0.tolist()}
 
     def restore(self, state) -> None:
-        import numpy as np
-
         self.writer.restore(state["series"])
         self._volume0 = None if state["volume0"] is None else np.asarray(state["volume0"])
 
@@ -143,8 +150,6 @@ class StreamingAverage:
 
     def __init__(self, model: Model, start: float, periods: float, period: float, cell: float,
                  box: tuple[float, float, float, float]):
-        import numpy as np
-
         self.model = model
         self.start, self.stop = start, start + periods * period
         self.interval = period / self.samples_per_period
@@ -159,8 +164,6 @@ class StreamingAverage:
         self.period = period
 
     def __call__(self, sim) -> None:
-        from .model.averaging import accumulate_velocity
-
         if sim.model.t > self.stop * (1 + 1e-12):
             return
         accumulate_velocity(self.model.S, self.x0, self.z0, self.cell, self.sum_u, self.sum_w,
@@ -169,8 +172,6 @@ class StreamingAverage:
 
     @property
     def centres(self):
-        import numpy as np
-
         nx, nz = self.count.shape
         return (self.x0 + (np.arange(nx) + 0.5) * self.cell,
                 self.z0 + (np.arange(nz) + 0.5) * self.cell)
@@ -180,8 +181,6 @@ class StreamingAverage:
                 "count": self.count.tolist(), "samples": self.samples}
 
     def restore(self, state) -> None:
-        import numpy as np
-
         self.sum_u, self.sum_w = np.asarray(state["sum_u"]), np.asarray(state["sum_w"])
         self.count = np.asarray(state["count"], dtype=np.int64)
         self.samples = int(state["samples"])
@@ -208,12 +207,6 @@ class Checkpoint:
 
 
 def save_checkpoint(path, model: Model, callbacks: list) -> None:
-    import json
-
-    import numpy as np
-
-    from .output.atomic import atomic_path
-
     meta = {"t": model.t, "step": model.step, "n_retired": model.n_retired,
             "dt_smallest": model.dt_smallest, "paddle_work": model.paddle_work,
             "callbacks": [cb.state() for cb in callbacks]}
@@ -226,10 +219,6 @@ class CheckpointMismatch(ValueError):
 
 
 def load_checkpoint(path, model: Model, callbacks: list) -> None:
-    import json
-
-    import numpy as np
-
     with np.load(path) as data:
         S, meta = data["S"], json.loads(str(data["meta"]))
     if S.shape != model.S.shape:
@@ -250,10 +239,6 @@ class StabilityWatch:
     interval = None
 
     def __init__(self, model: Model, segments):
-        import numpy as np
-
-        from .model.state import FLUID, ID, KIND, X, Z
-
         self.model = model
         self.segments = segments
         S = model.S
@@ -269,11 +254,6 @@ class StabilityWatch:
         self._t = model.t
 
     def __call__(self, sim) -> None:
-        import numpy as np
-
-        from .model.state import FLUID, ID, KIND, PADDLE, RETIRED, U, W, X, Z
-        from .scene.geometry import crosses_segments
-
         m, chunk = self.model, sim.last_chunk
         if chunk is not None and chunk.steps:
             self.chunk_dt.append((m.t - self._t) / chunk.steps)
@@ -299,8 +279,6 @@ class StabilityWatch:
         self.prev_x[ids], self.prev_z[ids] = x, z
 
     def summary(self) -> dict:
-        import numpy as np
-
         return {"n_leaked": len(self.leaked_ids), "leaked_ids": self.leaked_ids[:100],
                 "dt_median_s": float(np.median(self.chunk_dt)) if self.chunk_dt else None,
                 "density_deviation_max": self.density_deviation}
@@ -311,8 +289,6 @@ class StabilityWatch:
                 "prev_z": self.prev_z.tolist()}
 
     def restore(self, state) -> None:
-        import numpy as np
-
         self.leaked_ids, self.chunk_dt = list(state["leaked"]), list(state["chunk_dt"])
         self.density_deviation = state["dev"]
         self.prev_x, self.prev_z = np.asarray(state["prev_x"]), np.asarray(state["prev_z"])
@@ -332,8 +308,6 @@ class EnergyMonitor:
         self.rows: list[list[float]] = []
 
     def __call__(self, sim) -> None:
-        from .model.energy import energies
-
         m = self.model
         self.rows.append([m.t, *energies(m.S, m.prm, m.cstart), m.paddle_work])
 
