@@ -1,6 +1,7 @@
 """`csph validate still_tank`: a closed tank at rest stays at rest, hydrostatic, watertight."""
 
 import math
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -26,7 +27,7 @@ def run_still_tank(out: Path, spacing: float | None = None, end: float | None = 
     data["output"] = {"dir": str(out / "run")}
     case = case_from_dict(data, source=str(CASE_FILE))
     out.mkdir(parents=True, exist_ok=True)
-    run = run_case(case)
+    run = run_case(case, progress=sys.stderr.isatty())
     s = run.summary
     d, g, rho0 = case.fluid.depth, case.gravity, case.fluid.density
     walls = np.asarray(case.geometry.walls[0])
