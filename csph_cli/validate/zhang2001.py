@@ -117,7 +117,7 @@ def analyse(gauges: xr.Dataset, f: dict) -> dict:
     wall_amp = float(amp[0])
     m = {
         "U_node_max": metric(float(umax[j]), U_EXPERIMENT, "m/s",
-                             f"max |u| at x = L/4 from the wall, z = {z[j]:.2f} m "
+                             f"max abs(u) at x = L/4 from the wall, z = {z[j]:.2f} m "
                              f"({d - z[j]:.2f} m below still water)"),
         "U_node_first_harmonic": metric(float(uamp[j]), U_EXPERIMENT, "m/s",
                                         "amplitude of the period-T harmonic of u there"),
