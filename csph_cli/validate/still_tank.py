@@ -53,7 +53,7 @@ def run_still_tank(out: Path, spacing: float | None = None, end: float | None = 
         "bed_pressure_at_gauge_depth": metric(p_bed, rho0 * g * (d - p_gauge.z), "Pa",
                                               "reference rho g (d - z_gauge)"),
         "velocity_noise": metric(float(speed / math.sqrt(g * d)), None, "of sqrt(g d)",
-                                 "max |u| over the fluid at the end"),
+                                 "max abs(u) over the fluid at the end"),
         "wall_penetration": metric(through, None, "particles",
                                    "fluid outside the tank or retired; must be 0"),
         "surface_drift": metric(drift, None, "m", "surface level, settled mean minus start"),
