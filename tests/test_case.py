@@ -168,7 +168,7 @@ def test_unknown_key_top_level_and_nested():
     data["sph"] = {"foo": 1}
     assert dict_error(data) == (
         "c.yaml: sph.foo: unknown key; allowed: h_factor, sound_speed_factor, gamma, alpha, "
-        "beta, xsph, shepard_every, lj, cfl")
+        "beta, xsph, shepard_every, lj, cfl, density_diffusion")
     data = minimal_dict()
     data["sph"] = {"lj": {"n3": 1}}
     assert dict_error(data) == "c.yaml: sph.lj.n3: unknown key; allowed: n1, n2, D"

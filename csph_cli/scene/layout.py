@@ -95,7 +95,7 @@ def build_scene(case: Case) -> Scene:
     xmin, xmax, zmin, zmax = min(all_x), max(all_x), min(all_z), max(all_z)
     still = _still_level(case)
     z_wet = max([still] + [b.z[1] for b in case.fluid.blocks])
-    nodes = ((xmax - xmin) / dx + 5) * ((max(zmax, z_wet) - zmin) / dx + 5)
+    nodes = (float(xmax - xmin) / dx + 5) * (float(max(zmax, z_wet) - zmin) / dx + 5)
     if nodes > MAX_LATTICE_NODES:
         raise SceneError(f"fluid.spacing: {dx:g} would need about {nodes:.2g} lattice nodes; "
                          f"allowed: at most {MAX_LATTICE_NODES:.0e} (use a larger spacing)")
