@@ -81,20 +81,21 @@ def measure(run: dict) -> dict:
             "n_cells": sm.get("n_cells"), "cell_spacing": sm.get("cell_spacing", math.nan),
             "cell_spacing_over_quarter_L": sm.get("cell_spacing_over_quarter_L", math.nan),
             "secondary_cell_at_toe": sm.get("secondary_cell_at_toe"),
+            "streaming_noise_ratio": sm.get("noise_ratio", math.nan),
             "particles": s["n_fluid"] + s["n_boundary"], "wall_time_s": s["wall_time_s"],
             "spacing": s.get("spacing"), "status": s["status"]}
 
 
 HEADER = ["case", "slope", "Kr", "u_bed toe (m/s)", "u_bed 1st node (m/s)",
-          "max streaming (m/s)", "cells", "spacing/(L/4)", "secondary at toe", "particles",
-          "wall (s)"]
+          "max streaming (m/s)", "cells", "spacing/(L/4)", "secondary at toe", "noise ratio",
+          "particles", "wall (s)"]
 
 
 def row(m: dict) -> list:
     return [m["name"], m["slope"], m["Kr"], m["u_bed_toe"], m["u_bed_first_node"],
             m["max_streaming_speed"], m["n_cells"], m["cell_spacing_over_quarter_L"],
-            {True: "yes", False: "no", None: "-"}[m["secondary_cell_at_toe"]], m["particles"],
-            m["wall_time_s"]]
+            {True: "yes", False: "no", None: "-"}[m["secondary_cell_at_toe"]],
+            m["streaming_noise_ratio"], m["particles"], m["wall_time_s"]]
 
 
 def compare(run_dirs: list[Path], out: Path, echo=print) -> list[dict]:
@@ -126,6 +127,10 @@ def compare(run_dirs: list[Path], out: Path, echo=print) -> list[dict]:
         + "; ".join(f"{m['name']} {m['window_s'][0]:.2f}-{m['window_s'][1]:.2f} s"
                     + ("" if m["window_clean"] else " (not clean: run too short)")
                     for m in results) + ".", "",
+        "Streaming cells come from the stream function of the period-mean flow minus its depth "
+        "mean, over one wave length in front of the toe; the noise ratio is the RMS cell-to-cell "
+        "scatter of the mean u over its smoothed RMS: above 0.5 the field is mostly particle "
+        "noise and the cells found in it are not significant.", "",
         "![near-bed velocity](near_bed_velocity.png)", "",
         "![streaming at the toe](streaming_panels.png)", ""]))
     return results

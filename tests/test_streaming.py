@@ -89,3 +89,10 @@ def test_reflection_of_a_partial_standing_wave(kr):
 
 def test_envelope_needs_gauges():
     assert math.isnan(envelope_reflection(np.array([0.1]), np.array([0.0]), 1.0)["Kr"])
+
+
+def test_noise_ratio_tells_a_cellular_flow_from_noise():
+    x, z, u, w = cellular_flow()
+    assert sa.noise_ratio(u) < 0.1
+    rng = np.random.default_rng(5)
+    assert sa.noise_ratio(rng.standard_normal(u.shape)) > 1.0

@@ -19,6 +19,25 @@ def mean_field(sum_u, sum_w, count, min_samples: int = 1):
     return u, w, np.hypot(u, w)
 
 
+def always_wet(count: np.ndarray, fraction: float = 0.8) -> np.ndarray:
+    """Cells that held water for the whole window: sample count at least `fraction` of the
+    median count of the occupied cells. Cells near the free surface are wet only part of the
+    period; their mean is biased (it averages crests only) and is left out."""
+    occupied = count[count > 0]
+    if occupied.size == 0:
+        return np.zeros(count.shape, dtype=bool)
+    return count >= fraction * np.median(occupied)
+
+
+def residual_circulation(u: np.ndarray) -> np.ndarray:
+    """u minus its depth mean in each column: the mean (Eulerian) return current below the
+    troughs is uniform-ish in depth; removing it leaves the recirculation cells."""
+    finite = np.isfinite(u)
+    n = finite.sum(axis=1, keepdims=True)
+    mean = np.where(finite, u, 0.0).sum(axis=1, keepdims=True) / np.maximum(n, 1)
+    return u - mean
+
+
 def stream_function(u: np.ndarray, dz: float) -> np.ndarray:
     """psi(x, z) = integral of u dz from the bottom of each column (dry cells count as still),
     on a grid indexed [ix, iz]; psi is NaN where u is."""
@@ -105,3 +124,16 @@ def secondary_at_toe(cells: list[dict], toe_x: float, quarter: float) -> dict:
              and math.hypot(c["x"] - main["x"], c["z"] - main["z"]) <= 0.5 * quarter]
     second = max(inner, key=lambda c: abs(c["psi"])) if inner else None
     return {"main": main, "secondary": second, "has_secondary": second is not None}
+
+
+def noise_ratio(u: np.ndarray) -> float:
+    """RMS of the cell-to-cell scatter of u (u minus its 3x3 smoothed self) over the RMS of the
+    smoothed field. Near 0: a smooth mean flow; near 1 or above: particle noise dominates and
+    extrema of its stream function are not cells."""
+    smooth_u = smooth(u, passes=1)
+    scatter = u - smooth_u
+    ok = np.isfinite(scatter) & np.isfinite(smooth_u)
+    if not ok.any():
+        return math.nan
+    signal = math.sqrt(float(np.mean(smooth_u[ok] ** 2)))
+    return math.sqrt(float(np.mean(scatter[ok] ** 2))) / signal if signal > 0 else math.inf
