@@ -74,6 +74,7 @@ def measure(run: dict) -> dict:
 
     s, sm = run["summary"], run["streaming"] or {}
     return {"name": case["name"], "slope": bw["slope"], "Kr": r["Kr"],
+            "Kr_gauges": r["Kr_gauges"],
             "H_incident": r["H_incident"], "window_s": [lo, hi], "window_clean": clean,
             "u_bed_toe": at(toe), "u_bed_first_node": at(toe - length / 4),
             "u_bed_x": xb.tolist(), "u_bed_max": ub.tolist(), "toe_x": toe, "L": length,
@@ -86,13 +87,13 @@ def measure(run: dict) -> dict:
             "spacing": s.get("spacing"), "status": s["status"]}
 
 
-HEADER = ["case", "slope", "Kr", "u_bed toe (m/s)", "u_bed 1st node (m/s)",
+HEADER = ["case", "slope", "Kr (fit)", "Kr (gauges)", "u_bed toe (m/s)", "u_bed 1st node (m/s)",
           "max streaming (m/s)", "cells", "spacing/(L/4)", "secondary at toe", "noise ratio",
           "particles", "wall (s)"]
 
 
 def row(m: dict) -> list:
-    return [m["name"], m["slope"], m["Kr"], m["u_bed_toe"], m["u_bed_first_node"],
+    return [m["name"], m["slope"], m["Kr"], m["Kr_gauges"], m["u_bed_toe"], m["u_bed_first_node"],
             m["max_streaming_speed"], m["n_cells"], m["cell_spacing_over_quarter_L"],
             {True: "yes", False: "no", None: "-"}[m["secondary_cell_at_toe"]],
             m["streaming_noise_ratio"], m["particles"], m["wall_time_s"]]
@@ -122,7 +123,10 @@ def compare(run_dirs: list[Path], out: Path, echo=print) -> list[dict]:
         f"{', '.join(str(s) for s in sorted(spacing))} m).", "",
         markdown_table(HEADER, rows), "",
         "Kr = (Hmax - Hmin)/(Hmax + Hmin) from the period-T amplitude of the surface gauges over "
-        "3/4 of a wave length in front of the toe; near-bed velocities are max |u| of the gauges "
+        "3/4 of a wave length in front of the toe: 'fit' fits the envelope of a partial standing "
+        "wave, A^2 = a_i^2 + a_r^2 + 2 a_i a_r cos(2kx + phi) (1 when the fit reaches the bound), "
+        "'gauges' takes the largest and smallest gauge; near-bed velocities are max abs(u) of "
+        "the gauges "
         f"{NEAR_BED_Z} m above the bed; both over the clean window "
         + "; ".join(f"{m['name']} {m['window_s'][0]:.2f}-{m['window_s'][1]:.2f} s"
                     + ("" if m["window_clean"] else " (not clean: run too short)")

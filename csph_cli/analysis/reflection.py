@@ -17,15 +17,18 @@ def envelope_reflection(amplitudes: np.ndarray, x: np.ndarray, k: float) -> dict
     """
     a, x = np.asarray(amplitudes, dtype=float), np.asarray(x, dtype=float)
     ok = np.isfinite(a)
-    nan = {"Kr": math.nan, "H_max": math.nan, "H_min": math.nan, "H_incident": math.nan}
+    nan = {"Kr": math.nan, "H_max": math.nan, "H_min": math.nan, "H_incident": math.nan,
+           "Kr_gauges": math.nan}
     if ok.sum() < 4:
         return nan
     basis = np.column_stack([np.ones(ok.sum()), np.cos(2 * k * x[ok]), np.sin(2 * k * x[ok])])
     (c0, c1, c2), *_ = np.linalg.lstsq(basis, a[ok] ** 2, rcond=None)
-    r = min(math.hypot(c1, c2), c0)
+    r = min(math.hypot(c1, c2), c0)  # at the bound (Kr = 1) when the fit wants more
     hmax, hmin = 2 * math.sqrt(c0 + r), 2 * math.sqrt(c0 - r)
+    amax, amin = float(a[ok].max()), float(a[ok].min())
     return {"Kr": (hmax - hmin) / (hmax + hmin), "H_max": hmax, "H_min": hmin,
-            "H_incident": 0.5 * (hmax + hmin)}
+            "H_incident": 0.5 * (hmax + hmin),
+            "Kr_gauges": (amax - amin) / (amax + amin)}  # from the largest and smallest gauge
 
 
 def reflection_from_gauges(t, eta, x, period: float, k: float, t_lo: float,
