@@ -198,5 +198,14 @@ def bench(threads: int = ThreadsOption,
               echo=typer.echo, first_step=first_step)
 
 
+def main() -> None:
+    """The console script: Ctrl-C outside a run's time loop ends quietly too (exit 130)."""
+    try:
+        app()
+    except KeyboardInterrupt:
+        err.print("interrupted", highlight=False)
+        raise SystemExit(130) from None
+
+
 if __name__ == "__main__":
-    app()
+    main()

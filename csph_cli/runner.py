@@ -27,7 +27,7 @@ from .case import Case, resolved_yaml
 from .model.model import Model
 from .output import FrameWriter, GaugeWriter, write_json, write_text
 from .scene import Scene, build_scene
-from .simulation import Interrupted, Simulation
+from .simulation import Simulation
 
 # exit codes of `csph run` (also in the README)
 EXIT_OK, EXIT_BAD_CASE, EXIT_UNSTABLE, EXIT_INTERRUPTED = 0, 2, 3, 130
@@ -60,20 +60,22 @@ def gauge_specs(case: Case) -> list[dict]:
 
 
 @contextmanager
-def sigterm_as_interrupt():
-    """SIGTERM ends a run as cleanly as Ctrl-C does."""
+def stop_on_signals(sim: Simulation):
+    """SIGINT (Ctrl-C) and SIGTERM ask the run to stop after the chunk it is in: outputs are
+    then closed cleanly, never cut in the middle of a write."""
     def handler(signum, frame):
-        raise Interrupted()
+        sim.stop_requested = True
 
     try:
-        previous = signal.signal(signal.SIGTERM, handler)
-    except ValueError:  # not the main thread
+        previous = {sig: signal.signal(sig, handler) for sig in (signal.SIGINT, signal.SIGTERM)}
+    except ValueError:  # not the main thread: leave the signals alone
         yield
         return
     try:
         yield
     finally:
-        signal.signal(signal.SIGTERM, previous)
+        for sig, old in previous.items():
+            signal.signal(sig, old)
 
 
 CHECKPOINT = "checkpoint.npz"
@@ -139,7 +141,7 @@ def run_case(case: Case, out_dir: Path | None = None, progress: bool = True,
     callbacks.append(Progress(case.time.end, console=console, enabled=progress))
 
     sim = Simulation(model, case.time.end, callbacks, resumed=resume)
-    with sigterm_as_interrupt():
+    with stop_on_signals(sim):
         outcome = sim.run()
     if outcome.status == "unstable":
         # a last look at the particles for inspection, beside the frames written so far

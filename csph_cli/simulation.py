@@ -31,7 +31,7 @@ class Outcome:
 
 
 class Interrupted(Exception):
-    """Raised by a signal handler to end a run cleanly."""
+    """Raised to end a run cleanly (a KeyboardInterrupt outside the signal handlers' reach)."""
 
 
 class Simulation:
@@ -45,6 +45,9 @@ class Simulation:
         self.wall_time = 0.0
         self.outcome = Outcome("running")
         self.last_chunk = None
+        # set by a signal handler; checked between chunks, so a signal never interrupts a
+        # file write half-way
+        self.stop_requested = False
 
     def _next_time(self, cb, count: int) -> float:
         # counted, not accumulated: no drift of output instants over long runs
@@ -74,6 +77,9 @@ class Simulation:
                     self._fire_due(scheduled, counts)
                 for cb in every_chunk:
                     cb(self)
+                if self.stop_requested:
+                    self.outcome = Outcome("interrupted", "interrupted by signal")
+                    break
             else:
                 self.outcome = Outcome("ok")
         except (KeyboardInterrupt, Interrupted):

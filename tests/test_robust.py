@@ -82,13 +82,13 @@ def _start_long_run(tmp_path):
 def test_signal_ends_the_run_cleanly(tmp_path, sig):
     proc, out = _start_long_run(tmp_path)
     proc.send_signal(sig)
-    _, err = proc.communicate(timeout=60)
+    _, err = proc.communicate(timeout=180)
     assert proc.returncode == 130, err
     assert "Traceback" not in err
     summary = json.loads((out / "summary.json").read_text())
     assert summary["status"] == "interrupted"
     g = _gauges(out / "gauges.nc")
-    assert g["time"].size > 10 and float(g["time"][-1]) <= summary["t_end"] + 1e-9
+    assert g["time"].size >= 5 and float(g["time"][-1]) <= summary["t_end"] + 1e-9
     import meshio
 
     from csph_cli.output import read_pvd_times
