@@ -121,11 +121,15 @@ def run_case(case: Case, out_dir: Path | None = None, progress: bool = True,
     streaming = None
     if case.analysis is not None and case.analysis.steady_streaming is not None:
         cfg = case.analysis.steady_streaming
-        xmin, xmax, _, _ = scene.box
+        dx = scene.spacing
+        # a grid finer than 2 dx, or with edges on the lattice rows, aliases the particle layout
+        # (some cells always empty, some doubly full): at least 2 dx, edges between the rows
+        cell = max(cfg.cell, 2.0 * dx)
+        xmin, xmax, _, ztop = scene.box
         streaming = StreamingAverage(model, cfg.start, cfg.periods,
-                                     case.geometry.wavemaker.period, cfg.cell,
-                                     (xmin, xmax, 0.0, scene.still_level + 0.5 * (
-                                         scene.box[3] - scene.still_level)))
+                                     case.geometry.wavemaker.period, cell,
+                                     (xmin - 0.5 * dx, xmax, -0.5 * dx,
+                                      scene.still_level + 0.5 * (ztop - scene.still_level)))
         callbacks.append(streaming)
     watch = StabilityWatch(model, scene.segments)
     callbacks.append(watch)
