@@ -6,7 +6,7 @@ from .analysis.theory import stroke_for_height
 from .case import Case
 from .model.eos import tait_b
 from .model.model import Model, Paddle, Physics
-from .scene import Scene
+from .scene import Scene, SceneError
 
 
 def physics_of(case: Case, scene: Scene) -> Physics:
@@ -35,8 +35,13 @@ def paddle_of(case: Case, scene: Scene) -> Paddle | None:
     if stroke is None:
         stroke = stroke_for_height(wm.type, wm.height, wm.period, scene.still_level, hinge,
                                    case.gravity)
-    return Paddle(kind=wm.type, x=wm.x, hinge_z=hinge, arm=scene.still_level - hinge,
-                  stroke=stroke, omega=2.0 * math.pi / wm.period, ramp=wm.ramp)
+    arm = scene.still_level - hinge
+    if wm.type == "flap" and 0.5 * stroke >= arm:
+        raise SceneError(f"geometry.wavemaker: a flap stroke of {stroke:.3g} m would turn the "
+                         f"flap past horizontal ({arm:.3g} m from hinge to still water); "
+                         "allowed: stroke < 2 x that (a smaller height, or a piston)")
+    return Paddle(kind=wm.type, x=wm.x, hinge_z=hinge, arm=arm, stroke=stroke,
+                  omega=2.0 * math.pi / wm.period, ramp=wm.ramp)
 
 
 def build_model(case: Case, scene: Scene) -> Model:

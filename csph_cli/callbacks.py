@@ -278,6 +278,12 @@ class StabilityWatch:
             self.leaked_ids += ids[bad].tolist()
         self.prev_x[ids], self.prev_z[ids] = x, z
 
+    def finalize(self, sim) -> None:
+        # a run that stops on trouble skips the after-chunk callbacks: keep its last chunk
+        chunk = sim.last_chunk
+        if chunk is not None and not chunk.ok:
+            self.density_deviation = max(self.density_deviation, chunk.density_deviation)
+
     def summary(self) -> dict:
         return {"n_leaked": len(self.leaked_ids), "leaked_ids": self.leaked_ids[:100],
                 "dt_median_s": float(np.median(self.chunk_dt)) if self.chunk_dt else None,
@@ -293,9 +299,6 @@ class StabilityWatch:
         self.density_deviation = state["dev"]
         self.prev_x, self.prev_z = np.asarray(state["prev_x"]), np.asarray(state["prev_z"])
         self._t = self.model.t
-
-    def finalize(self, sim) -> None:
-        pass
 
 
 class EnergyMonitor:

@@ -6,6 +6,7 @@ from pathlib import Path
 import typer
 from rich.console import Console
 
+from .assemble import paddle_of
 from .case import CaseError, load_case, resolved_yaml
 from .scene import SceneError, build_scene
 
@@ -41,6 +42,7 @@ def _load(case_file: Path, spacing: float | None, end: float | None, out: Path |
     try:
         case = load_case(case_file, overrides)
         scene = build_scene(case)
+        paddle_of(case, scene)  # a stroke the flap cannot make is a case error too
     except (CaseError, SceneError) as exc:
         _fail(str(exc) if isinstance(exc, CaseError) else f"{case_file}: {exc}")
     return case, scene

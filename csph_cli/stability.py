@@ -42,10 +42,12 @@ def zhang(dx, end, height=0.09, **sph):
                 {"name": "overtopping", "kind": "overtopping", "x": 5.4}]}}
 
 
-def slope_breaking(dx, end, height=0.15, **sph):
+def slope_breaking(dx, end, height=0.12, **sph):
+    """Twice the paper's wave height on the 2:1 slope; a piston, since a flap hinged at the bed
+    would need a stroke of 0.5 m in 0.3 m of water for it."""
     return {"fluid": {"spacing": dx, "depth": 0.3},
-            "geometry": {"walls": [[[-0.1, 0.0], [9.4, 0.0]]],
-                         "wavemaker": {"type": "flap", "x": 0.0, "top_z": 0.7, "period": 2.41,
+            "geometry": {"walls": [[[-0.4, 0.0], [9.4, 0.0]]],
+                         "wavemaker": {"type": "piston", "x": 0.0, "top_z": 0.7, "period": 2.41,
                                        "height": height, "ramp": 4.82},
                          "breakwater": {"toe_x": 8.0, "slope": "2:1", "crest_z": 0.6}},
             "time": {"end": end}, "sph": sph}
@@ -84,7 +86,7 @@ def matrix(quick: bool) -> list[tuple[str, str, dict]]:
         ("zhang_H0.15", "extreme: Zhang test 3, wall overtopped", zhang(0.03, 14.0, 0.15)),
         ("zhang_H0.18", "extreme: Zhang test 4, wall overtopped", zhang(0.03, 14.0, 0.18)),
         ("dambreak_wall", "extreme: dam break hitting the far wall", dambreak(0.02, 2.0)),
-        ("slope_breaking", "extreme: H 0.15 m breaking on the 2:1 slope",
+        ("slope_breaking", "extreme: H 0.12 m (2x) breaking on the 2:1 slope",
          slope_breaking(0.02, 14.0)),
         ("sloshing", "extreme: large-amplitude sloshing", sloshing(0.02, 4.0)),
     ]
@@ -137,22 +139,28 @@ def stability(out: Path, quick: bool = False, density_diffusion: float = 0.1,
     out.mkdir(parents=True, exist_ok=True)
     scenes = matrix(quick)
     rows = []
+
+    def record(row):  # the matrix so far is on disk after every scene
+        rows.append(row)
+        write_json(out / "stability.json", {"quick": quick, "complete": False, "scenes": [
+            {k: v for k, v in r.items() if k != "energy"} for r in rows]})
+
     for name, what, data in scenes:
         echo(f"-- {name}: {what}")
-        rows.append(run_scene(name, data, out) | {"what": what})
+        record(run_scene(name, data, out) | {"what": what})
     # the established remedy, density diffusion, for every scene the paper's scheme fails
     for (name, what, data), r in zip(scenes, list(rows), strict=True):
         if r["verdict"] != "stable":
             d = copy.deepcopy(data)
             d["sph"]["density_diffusion"] = density_diffusion
-            echo(f"-- {name}+delta: the same with density diffusion delta {density_diffusion}")
-            rows.append(run_scene(f"{name}+delta", d, out) | {"what": what + ", + delta-SPH"})
+            echo(f"-- {name}_delta: the same with density diffusion delta {density_diffusion}")
+            record(run_scene(f"{name}_delta", d, out) | {"what": what + ", + delta-SPH"})
     table = [[r["scene"], r["what"], "yes" if r["reached_end"] else f"no ({r['t_end']:.3g} s)",
               r["dt_min_s"], r["dt_median_s"], r["density_deviation_max"], r["n_leaked"],
               r["n_retired"], r["energy_drift"], r["verdict"], r["wall_time_s"]] for r in rows]
     echo(text_table(HEADER, table))
     figures(rows, out)
-    write_json(out / "stability.json", {"quick": quick, "scenes": [
+    write_json(out / "stability.json", {"quick": quick, "complete": True, "scenes": [
         {k: v for k, v in r.items() if k != "energy"} for r in rows]})
     write_text(out / "stability.md", "\n".join([
         "# Stability matrix" + (" (quick)" if quick else ""), "",
