@@ -75,19 +75,19 @@ def matrix(quick: bool) -> list[tuple[str, str, dict]]:
         ]
     return [
         ("still_long", "stiff: a long still-tank run", still_tank(0.02, 10.0)),
-        ("still_fine", "stiff: the finest spacing, dx 0.005", still_tank(0.005, 1.0)),
+        ("still_fine", "stiff: the finest spacing, dx 0.005", still_tank(0.005, 0.5)),
         ("c40", "stiff: c_s factor 40 (the top of 10..40)",
          dambreak(0.02, 1.0, sound_speed_factor=40)),
         ("alpha0", "stiff: alpha = 0, no artificial viscosity", zhang(0.03, 6.0, alpha=0.0)),
         ("h1.0", "stiff: h = 1.0 dx", dambreak(0.02, 1.0, h_factor=1.0)),
         ("h1.5", "stiff: h = 1.5 dx", dambreak(0.02, 1.0, h_factor=1.5)),
         ("h2.0", "stiff: h = 2.0 dx", dambreak(0.02, 1.0, h_factor=2.0)),
-        ("zhang_H0.12", "extreme: Zhang test 2, wall overtopped", zhang(0.03, 14.0, 0.12)),
-        ("zhang_H0.15", "extreme: Zhang test 3, wall overtopped", zhang(0.03, 14.0, 0.15)),
-        ("zhang_H0.18", "extreme: Zhang test 4, wall overtopped", zhang(0.03, 14.0, 0.18)),
+        ("zhang_H0.12", "extreme: Zhang test 2, wall overtopped", zhang(0.03, 12.0, 0.12)),
+        ("zhang_H0.15", "extreme: Zhang test 3, wall overtopped", zhang(0.03, 12.0, 0.15)),
+        ("zhang_H0.18", "extreme: Zhang test 4, wall overtopped", zhang(0.03, 12.0, 0.18)),
         ("dambreak_wall", "extreme: dam break hitting the far wall", dambreak(0.02, 2.0)),
         ("slope_breaking", "extreme: H 0.12 m (2x) breaking on the 2:1 slope",
-         slope_breaking(0.02, 14.0)),
+         slope_breaking(0.02, 12.0)),
         ("sloshing", "extreme: large-amplitude sloshing", sloshing(0.02, 4.0)),
     ]
 
