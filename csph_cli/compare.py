@@ -18,6 +18,7 @@ from .analysis.reflection import max_abs_in_window, reflection_from_gauges
 from .analysis.theory import wavelength
 from .case import CaseLoader
 from .output import write_json, write_text
+from .postprocess import NOISE_LIMIT
 from .validate.report import figure, markdown_table, save, text_table
 
 NEAR_BED_Z = 0.06
@@ -93,10 +94,14 @@ HEADER = ["case", "slope", "Kr (fit)", "Kr (gauges)", "u_bed toe (m/s)", "u_bed 
 
 
 def row(m: dict) -> list:
+    secondary = {True: "yes", False: "no", None: "-"}[m["secondary_cell_at_toe"]]
+    noisy = not m["streaming_noise_ratio"] < NOISE_LIMIT
+    if noisy:  # extrema of a noise-dominated field are not cells: say so beside them
+        secondary += " (n.s.)"
     return [m["name"], m["slope"], m["Kr"], m["Kr_gauges"], m["u_bed_toe"], m["u_bed_first_node"],
-            m["max_streaming_speed"], m["n_cells"], m["cell_spacing_over_quarter_L"],
-            {True: "yes", False: "no", None: "-"}[m["secondary_cell_at_toe"]],
-            m["streaming_noise_ratio"], m["particles"], m["wall_time_s"]]
+            m["max_streaming_speed"], f"{m['n_cells']}{' (n.s.)' if noisy else ''}",
+            m["cell_spacing_over_quarter_L"], secondary, m["streaming_noise_ratio"],
+            m["particles"], m["wall_time_s"]]
 
 
 def compare(run_dirs: list[Path], out: Path, echo=print) -> list[dict]:
@@ -134,7 +139,7 @@ def compare(run_dirs: list[Path], out: Path, echo=print) -> list[dict]:
         "Streaming cells come from the stream function of the period-mean flow minus its depth "
         "mean, over one wave length in front of the toe; the noise ratio is the RMS cell-to-cell "
         "scatter of the mean u over its smoothed RMS: above 0.5 the field is mostly particle "
-        "noise and the cells found in it are not significant.", "",
+        "noise and the cells found in it are not significant (marked n.s.).", "",
         "![near-bed velocity](near_bed_velocity.png)", "",
         "![streaming at the toe](streaming_panels.png)", ""]))
     return results
