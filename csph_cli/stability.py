@@ -148,6 +148,9 @@ def stability(out: Path, quick: bool = False, density_diffusion: float = 0.1,
     for name, what, data in scenes:
         echo(f"-- {name}: {what}")
         record(run_scene(name, data, out) | {"what": what})
+        if rows[-1]["status"] == "interrupted":  # a signal stops the matrix, not one scene
+            echo("interrupted: the matrix so far is in stability.json")
+            return {"scenes": rows}
     # the established remedy, density diffusion, for every scene the paper's scheme fails
     for (name, what, data), r in zip(scenes, list(rows), strict=True):
         if r["verdict"] != "stable":
@@ -155,6 +158,8 @@ def stability(out: Path, quick: bool = False, density_diffusion: float = 0.1,
             d["sph"]["density_diffusion"] = density_diffusion
             echo(f"-- {name}_delta: the same with density diffusion delta {density_diffusion}")
             record(run_scene(f"{name}_delta", d, out) | {"what": what + ", + delta-SPH"})
+            if rows[-1]["status"] == "interrupted":
+                return {"scenes": rows}
     table = [[r["scene"], r["what"], "yes" if r["reached_end"] else f"no ({r['t_end']:.3g} s)",
               r["dt_min_s"], r["dt_median_s"], r["density_deviation_max"], r["n_leaked"],
               r["n_retired"], r["energy_drift"], r["verdict"], r["wall_time_s"]] for r in rows]
