@@ -164,7 +164,7 @@ class Model:
         bin_particles(self.S, self.n, self.prm, self._cell_of, self._cursor, self.cstart,
                       self._order)
         permute_carried(self.S, self.S2, self._order, self.n)
-        self.S[:], self.S2[:] = self.S2, self.S
+        self.S, self.S2 = self.S2, self.S
 
     def advance(self, t_stop: float, max_steps: int) -> AdvanceResult:
         """Step until t_stop (landing on it exactly) or max_steps; stops early on trouble."""

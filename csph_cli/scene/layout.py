@@ -71,7 +71,9 @@ def build_scene(case: Case) -> Scene:
     """Lay out the boundary and fluid particles of a case."""
     dx = case.fluid.spacing
     geom = case.geometry
-    segments = np.concatenate([geo.polyline_segments(line) for line in geom.walls])
+    wall_segs = np.concatenate([geo.polyline_segments(line) for line in geom.walls])
+    segments = wall_segs
+    face_and_crest = None
     all_x = list(segments[:, 0]) + list(segments[:, 2])
     all_z = list(segments[:, 1]) + list(segments[:, 3])
 
@@ -100,9 +102,7 @@ def build_scene(case: Case) -> Scene:
         raise SceneError(f"fluid.spacing: {dx:g} would need about {nodes:.2g} lattice nodes; "
                          f"allowed: at most {MAX_LATTICE_NODES:.0e} (use a larger spacing)")
 
-    fixed = _fixed_particles(segments[: len(segments) - (0 if bw_poly is None else 2)],
-                             segments[len(segments) - 2:] if bw_poly is not None else None,
-                             bw_poly, paddle_seg, dx)
+    fixed = _fixed_particles(wall_segs, face_and_crest, bw_poly, paddle_seg, dx)
     paddle = geo.points_along(paddle_seg, dx) if wm is not None else np.zeros((0, 2))
 
     if wm is not None and bw_poly is not None and wm.x >= geom.breakwater.toe_x:
