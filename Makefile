@@ -45,14 +45,14 @@ validate: $(VENV)/.installed
 	$(BIN)/csph validate propagation
 	$(BIN)/csph validate dambreak
 
-# the breakwater-slope study: the three cases two at a time (one thread each), then the report.
+# the breakwater-slope study: sweeps/slopes.yaml (the three slopes x the paper's and the modern
+# scheme) on a local Dask cluster, one run a core (docs/sweep.md), then the report.
 # `make sweep SPACING=0.02` runs a quick, coarser sweep into runs/dx0.02/.
-SLOPES := vertical 1to2 2to1
 SWEEP_DIR := $(if $(SPACING),runs/dx$(SPACING),runs)
+SWEEP_RUNS := $(if $(SPACING),runs/dx$(SPACING),runs/slopes)
 sweep: $(VENV)/.installed
-	printf '%s\n' $(SLOPES) | xargs -P 2 -I{} $(BIN)/csph run cases/slope_{}.yaml --quiet \
-		--threads 1 $(SPACING_ARG) --out $(SWEEP_DIR)/slope_{}
-	$(BIN)/csph compare $(foreach s,$(SLOPES),$(SWEEP_DIR)/slope_$(s)) --out $(SWEEP_DIR)/slopes
+	$(BIN)/csph sweep sweeps/slopes.yaml $(if $(SPACING),--set fluid.spacing=$(SPACING) --out runs/dx$(SPACING),)
+	$(BIN)/csph compare $(SWEEP_RUNS) --out $(SWEEP_DIR)/slopes
 
 check-cases: $(VENV)/.installed
 	for c in cases/*.yaml; do $(BIN)/csph check $$c > /dev/null || exit 1; done

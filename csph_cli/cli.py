@@ -285,6 +285,37 @@ def compare(run_dirs: list[Path] = typer.Argument(..., help="finished run folder
 
 
 @app.command()
+def sweep(sweep_file: Path = typer.Argument(..., help="YAML sweep file (docs/sweep.md)"),
+          out: Path = typer.Option(None, "--out", help="sweep folder (default runs/<name>)"),
+          scheduler: str = typer.Option(None, "--scheduler",
+                                        help="address of a running Dask scheduler, e.g. "
+                                        "tcp://host:8786 (default: a local cluster)"),
+          workers: int = typer.Option(None, "--workers",
+                                      help="local worker processes (default: min(runs, cores))"),
+          sets: list[str] = SetOption):
+    """Run the product of a sweep file's parameters on Dask: one folder a run, sweep.csv."""
+    from rich.markup import escape
+
+    from .workflows.sweep import SweepError, run_sweep
+    from .workflows.sweep_plan import plan_sweep
+
+    if workers is not None and (workers < 1 or scheduler):
+        _fail(f"--workers: {workers}; allowed: 1 or more, without --scheduler (a running "
+              "cluster has its own workers)")
+    overrides = parse_sets(sets)
+    try:
+        plan = plan_sweep(sweep_file, overrides, out)
+        result = run_sweep(plan, scheduler=scheduler, workers=workers, console=err)
+    except SweepError as exc:
+        _fail(escape(str(exc)))  # its "allowed" examples hold [lists], not markup
+    failed = result.failed
+    typer.echo(f"{plan.name}: {len(result.records) - len(failed)} of {len(result.records)} runs "
+               f"finished, {len(failed)} failed, {result.wall_time_s:.1f} s wall -> "
+               f"{plan.out / 'sweep.csv'}")
+    raise typer.Exit(result.exit_code)
+
+
+@app.command()
 def stability(out: Path = typer.Option(Path("runs/stability"), "--out", help="report folder"),
               quick: bool = typer.Option(False, "--quick", help="the reduced matrix, for CI"),
               threads: int = ThreadsOption,

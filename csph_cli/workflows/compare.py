@@ -28,6 +28,29 @@ class CompareError(ValueError):
     """A run folder that lacks what the comparison needs."""
 
 
+def expand_run_dirs(paths: list[Path], echo=print) -> list[Path]:
+    """The run folders to compare: a sweep folder (`csph sweep`: sweep.json, no summary.json)
+    stands for its finished runs, in the sweep's order; its failed runs are left out, said."""
+    dirs = []
+    for path in map(Path, paths):
+        if (path / "summary.json").exists() or not (path / "sweep.json").exists():
+            dirs.append(path)
+            continue
+        try:
+            runs = json.loads((path / "sweep.json").read_text()).get("runs", [])
+        except (OSError, ValueError, AttributeError):
+            raise CompareError(f"{path}: sweep.json is not a sweep's table") from None
+        done = [r for r in runs if r.get("status") in ("ok", "fluid_lost")]
+        if len(done) < len(runs):
+            echo(f"{path}: leaving out {len(runs) - len(done)} unfinished or failed runs: "
+                 + ", ".join(f"{r.get('name')} ({r.get('status')})" for r in runs
+                             if r not in done))
+        if not done:
+            raise CompareError(f"{path}: a sweep without finished runs")
+        dirs += [path / r["dir"] for r in done]
+    return dirs
+
+
 def load_run(run_dir: Path) -> dict:
     run_dir = Path(run_dir)
     needed = ["summary.json", "case.yaml", "gauges.nc"]
@@ -35,6 +58,8 @@ def load_run(run_dir: Path) -> dict:
     if missing:
         raise CompareError(f"{run_dir}: missing {', '.join(missing)} (is it a finished run?)")
     case = yaml.load((run_dir / "case.yaml").read_text(), Loader=CaseLoader)
+    if (run_dir.parent / "sweep.json").exists():  # a sweep's runs share case names: the folder's
+        case["name"] = run_dir.name  # name (case__key=value) tells them apart in the report
     with xr.open_dataset(run_dir / "gauges.nc") as ds:
         gauges = ds.load()
     streaming = None
@@ -106,7 +131,7 @@ def row(m: dict) -> list:
 
 def compare(run_dirs: list[Path], out: Path, echo=print) -> list[dict]:
     out.mkdir(parents=True, exist_ok=True)
-    runs = [load_run(d) for d in run_dirs]
+    runs = [load_run(d) for d in expand_run_dirs(run_dirs, echo)]
     results = [measure(r) for r in runs]
     rows = [row(m) for m in results]
     echo(text_table(HEADER, rows))

@@ -1,0 +1,131 @@
+"""`csph sweep`: tiny still tanks on a local Dask cluster, the restart, a failing run beside a
+good one, and one-line errors before anything runs (docs/sweep.md)."""
+
+import csv
+import json
+from pathlib import Path
+
+import pytest
+import yaml
+from typer.testing import CliRunner
+
+from csph_cli.cli import app
+
+ROOT = Path(__file__).resolve().parents[1]
+runner = CliRunner()
+
+
+@pytest.fixture
+def tanks(tmp_path, monkeypatch):
+    """Two copies of cases/still_tank.yaml (tank_a, tank_b) in tmp_path, the current folder."""
+    monkeypatch.chdir(tmp_path)
+    text = (ROOT / "cases" / "still_tank.yaml").read_text()
+    for name in ("tank_a", "tank_b"):
+        (tmp_path / f"{name}.yaml").write_text(text.replace("name: still_tank", f"name: {name}"))
+    return tmp_path
+
+
+def _write(path: Path, data) -> Path:
+    path.write_text(data if isinstance(data, str) else yaml.safe_dump(data))
+    return path
+
+
+def _table(path: Path) -> list[dict]:
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def test_a_sweep_runs_on_a_local_cluster_and_restarts(tanks):
+    sweep = _write(tanks / "tiny.yaml", {
+        "name": "tiny", "cases": ["tank_a.yaml", "tank_b.yaml"],
+        "parameters": {"gravity": [9.81]},  # one value: not in the folders' names
+        "set": {"time.end": 0.02}})
+    result = runner.invoke(app, ["sweep", str(sweep), "--set", "fluid.spacing=0.05"])
+    assert result.exit_code == 0, result.output
+    out = tanks / "runs" / "tiny"
+    rows = _table(out / "sweep.csv")
+    assert [r["run"] for r in rows] == ["tank_a", "tank_b"]
+    for r in rows:
+        assert r["status"] == "ok" and r["reused"] == "False" and r["gravity"] == "9.81"
+        assert int(r["steps"]) > 0 and int(r["particles"]) == int(r["n_fluid"]) + int(
+            r["n_boundary"]) and float(r["wall_time_s"]) > 0 and r["spacing"] == "0.05"
+        case = yaml.safe_load((out / r["run"] / "case.yaml").read_text())
+        assert case["time"]["end"] == 0.02 and case["fluid"]["spacing"] == 0.05
+    meta = json.loads((out / "sweep.json").read_text())
+    assert meta["n_ran"] == 2 and meta["n_failed"] == 0 and meta["cluster"]["local"]
+    assert meta["wall_time_s"] > 0 and meta["run_wall_time_sum_s"] == pytest.approx(
+        sum(float(r["wall_time_s"]) for r in rows))
+    assert (out / "sweep.nc").exists()
+    stamp = (out / "tank_a" / "summary.json").stat().st_mtime_ns
+
+    again = runner.invoke(app, ["sweep", str(sweep), "--set", "fluid.spacing=0.05"])
+    assert again.exit_code == 0, again.output
+    assert "2 runs, 0 to run, 2 reused" in again.output and "dask:" not in again.output
+    assert (out / "tank_a" / "summary.json").stat().st_mtime_ns == stamp
+    assert [r["reused"] for r in _table(out / "sweep.csv")] == ["True", "True"]
+    meta = json.loads((out / "sweep.json").read_text())
+    assert meta["n_ran"] == 0 and [i["n_ran"] for i in meta["invocations"]] == [2, 0]
+
+    # another resolved case in the same folder is not the finished run
+    from csph_cli.workflows.sweep import finished_summary
+    from csph_cli.workflows.sweep_plan import plan_sweep
+
+    plan = plan_sweep(sweep, {"fluid.spacing": 0.05})
+    assert finished_summary(out / "tank_a", plan.runs[0].case_hash)["status"] == "ok"
+    other = plan_sweep(sweep, {"fluid.spacing": 0.05, "sph.alpha": 0.02})
+    assert finished_summary(out / "tank_a", other.runs[0].case_hash) is None
+
+
+def test_a_failing_run_does_not_stop_the_other(tanks):
+    """A density range far tighter than the hydrostatic start stops its run at the first step
+    (unstable); the run beside it finishes. On a cluster of our own, through --scheduler."""
+    from distributed import LocalCluster
+
+    sweep = _write(tanks / "mixed.yaml", {
+        "name": "mixed", "cases": ["tank_a.yaml"],
+        "parameters": {"sph.density_range": [[0.5, 1.5], [0.999, 1.001]]},
+        "set": {"fluid.spacing": 0.05, "time.end": 0.02, "sph.out_of_range": "stop"}})
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                      dashboard_address=None) as cluster:
+        result = runner.invoke(app, ["sweep", str(sweep), "--scheduler",
+                                     cluster.scheduler_address, "--out", "sw"])
+    assert result.exit_code == 3, result.output
+    assert "Traceback" not in result.output
+    assert "failed tank_a__sph.density_range=0.999,1.001: density far from rho0" in result.output
+    assert "diagnosis: {'what': 'density far from rho0'" in result.output
+    rows = {r["run"]: r for r in _table(tanks / "sw" / "sweep.csv")}
+    good, bad = rows["tank_a__sph.density_range=0.5,1.5"], rows[
+        "tank_a__sph.density_range=0.999,1.001"]
+    assert good["status"] == "ok" and good["t_end"] == "0.02"
+    assert bad["status"] == "density far from rho0" and int(bad["steps"]) <= 2
+    assert bad["sph.density_range"] == "[0.999, 1.001]" and bad["diagnosis.particle.id"] != ""
+    meta = json.loads((tanks / "sw" / "sweep.json").read_text())
+    assert meta["n_failed"] == 1 and not meta["cluster"]["local"]
+
+    from csph_cli.workflows.compare import expand_run_dirs
+
+    said = []
+    assert expand_run_dirs([tanks / "sw"], said.append) == [tanks / "sw" / good["run"]]
+    assert "leaving out 1" in said[0]
+
+
+@pytest.mark.parametrize("data, args, words", [
+    ({"name": "x", "case": ["tank_a.yaml"]}, [], ["x.yaml: case: unknown key", "allowed: name"]),
+    ({"name": "x", "cases": ["tank_a.yaml"], "parameters": {"sph.schem": ["paper"]}}, [],
+     ["override sph.schem: unknown key", "allowed: scheme"]),
+    ({"name": "x", "cases": ["tank_a.yaml"], "parameters": {"sph.scheme": "paper"}}, [],
+     ["parameters.sph.scheme: must be a list of values", "[paper, modern]"]),
+    ({"name": "x", "cases": ["tank_a.yaml"], "parameters": {"fluid.spacing": [0.05, -1]}}, [],
+     ["fluid.spacing: must be > 0"]),
+    ({"name": "x", "cases": ["nope.yaml"]}, [], ["cases: nope.yaml: file not found"]),
+    ({"name": "x", "cases": ["tank_a.yaml"], "parameters": {"fluid.spacing": [0.05]}},
+     ["--set", "fluid.spacing=0.1"], ["--set fluid.spacing: the sweep varies it"]),
+])
+def test_a_bad_sweep_fails_in_one_line_before_anything_runs(tanks, data, args, words):
+    result = runner.invoke(app, ["sweep", str(_write(tanks / "x.yaml", data)), *args])
+    text = result.output.strip()
+    assert result.exit_code == 2, text
+    assert "Traceback" not in text and len(text.splitlines()) == 1, text
+    for w in words:
+        assert w in text, text
+    assert not (tanks / "runs").exists()
