@@ -15,6 +15,18 @@ ROOT = Path(__file__).resolve().parents[1]
 runner = CliRunner()
 
 
+@pytest.fixture(scope="module", autouse=True)
+def compiled(tmp_path_factory):
+    """One tiny run here first: with a cold numba cache the kernels compile once, in this
+    process, and the workers load them from the cache instead of each compiling them."""
+    from csph_cli.case import load_case
+    from csph_cli.run.runner import run_case
+
+    out = tmp_path_factory.mktemp("warm")
+    run_case(load_case(ROOT / "cases" / "still_tank.yaml", {
+        "fluid.spacing": 0.05, "time.end": 0.002, "output.dir": str(out)}), progress=False)
+
+
 @pytest.fixture
 def tanks(tmp_path, monkeypatch):
     """Two copies of cases/still_tank.yaml (tank_a, tank_b) in tmp_path, the current folder."""
