@@ -309,7 +309,9 @@ class Gauges(_Model):
 
 class SteadyStreaming(_Model):
     start: NonNeg  # window start (s)
-    periods: Pos = 1.0  # window length in wave periods
+    # window length in wave periods; each whole period is averaged apart, and the spread of the
+    # period means gives their error (docs/slopes.md): 2 at least for error bars
+    periods: Pos = 1.0
     cell: Pos  # averaging grid cell size (m)
 
 

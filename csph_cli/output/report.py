@@ -47,3 +47,28 @@ def save(fig, path) -> None:
 
 def figure(*args, **kwargs):
     return plt.subplots(*args, **kwargs)
+
+
+def draw_flume(ax, walls, solid=None, still_level: float | None = None,
+               x_range: tuple[float, float] | None = None, shift: float = 0.0) -> None:
+    """The flume on a (x, z) figure: its walls and bed (polylines [[x, z], ...]), a solid's
+    outline filled grey (the breakwater, as scene/geometry.breakwater_polygon gives it) and the
+    still-water line over the water, from the left of `x_range` to the solid's face; every x
+    minus `shift` (a figure drawn relative to the toe)."""
+    for line in walls:
+        xs, zs = zip(*line, strict=True)
+        ax.plot([v - shift for v in xs], zs, color="k", lw=1.5, zorder=4)
+    right = x_range[1] if x_range else None
+    if solid is not None:
+        poly = [[px - shift, pz] for px, pz in solid]
+        ax.add_patch(plt.Polygon(poly, closed=True, facecolor="0.75", edgecolor="k", lw=1.5,
+                                 zorder=4))
+        if still_level is not None:  # where the still water meets the face
+            (x0, z0), (x1, z1) = solid[0], solid[1]
+            frac = min(1.0, max(0.0, (still_level - z0) / (z1 - z0))) if z1 != z0 else 0.0
+            right = x0 + frac * (x1 - x0)
+    if still_level is not None:
+        left = x_range[0] if x_range else ax.get_xlim()[0] + shift
+        right = right if right is not None else ax.get_xlim()[1] + shift
+        ax.plot([left - shift, right - shift], [still_level, still_level], color="tab:blue",
+                ls="--", lw=1.0, zorder=4, label="still water")

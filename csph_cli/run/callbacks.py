@@ -146,8 +146,15 @@ class Progress:
 
 
 class StreamingAverage:
-    """Period average of the fluid velocity on a regular grid over [start, start + periods T],
-    sampled `samples_per_period` times a period (the paper's time-and-space average)."""
+    """Period averages of the fluid velocity on a regular grid over [start, start + periods T),
+    sampled `samples_per_period` times a period (the paper's time-and-space average), kept
+    period by period: slot k of the (n_slots, nx, nz) sums and counts holds the k-th period from
+    `start`, so that the spread of the period means gives the error of their mean.
+
+    Instants are start + i T / samples_per_period for i = 0 .. n_instants - 1: the instant at the
+    window's end (the same phase as its start) is left out, so each full period has exactly
+    `samples_per_period` evenly spaced phases. A fractional `periods` leaves a last, partial
+    slot (slot_samples tells which slots are complete)."""
 
     samples_per_period = 200
 
@@ -157,35 +164,64 @@ class StreamingAverage:
         self.start, self.stop = start, start + periods * period
         self.interval = period / self.samples_per_period
         self.cell = cell
+        self.period = period
+        self.periods = periods
+        self.n_instants = max(1, math.ceil(periods * self.samples_per_period - 1e-6))
+        n_slots = max(1, math.ceil(self.n_instants / self.samples_per_period))
         self.x0, x1, self.z0, z1 = box
         nx = max(1, int(math.ceil((x1 - self.x0) / cell)))
         nz = max(1, int(math.ceil((z1 - self.z0) / cell)))
-        self.sum_u = np.zeros((nx, nz))
-        self.sum_w = np.zeros((nx, nz))
-        self.count = np.zeros((nx, nz), dtype=np.int64)
+        self.sum_u = np.zeros((n_slots, nx, nz))
+        self.sum_w = np.zeros((n_slots, nx, nz))
+        self.count = np.zeros((n_slots, nx, nz), dtype=np.int64)
+        self.slot_samples = np.zeros(n_slots, dtype=np.int64)
         self.samples = 0
-        self.period = period
 
     def __call__(self, sim) -> None:
-        if sim.model.t > self.stop * (1 + 1e-12):
+        i = int(round((sim.model.t - self.start) / self.interval))
+        if not 0 <= i < self.n_instants:
             return
-        accumulate_velocity(self.model.S, self.x0, self.z0, self.cell, self.sum_u, self.sum_w,
-                            self.count)
+        slot = i // self.samples_per_period
+        accumulate_velocity(self.model.S, self.x0, self.z0, self.cell, slot, self.sum_u,
+                            self.sum_w, self.count)
+        self.slot_samples[slot] += 1
         self.samples += 1
 
     @property
+    def n_slots(self) -> int:
+        return self.count.shape[0]
+
+    @property
+    def complete(self) -> np.ndarray:
+        """Which slots hold a whole period (all its instants were sampled)."""
+        return self.slot_samples >= self.samples_per_period
+
+    @property
     def centres(self):
-        nx, nz = self.count.shape
+        _, nx, nz = self.count.shape
         return (self.x0 + (np.arange(nx) + 0.5) * self.cell,
                 self.z0 + (np.arange(nz) + 0.5) * self.cell)
 
     def state(self):
         return {"sum_u": self.sum_u.tolist(), "sum_w": self.sum_w.tolist(),
-                "count": self.count.tolist(), "samples": self.samples}
+                "count": self.count.tolist(), "samples": self.samples,
+                "slot_samples": self.slot_samples.tolist()}
 
     def restore(self, state) -> None:
-        self.sum_u, self.sum_w = np.asarray(state["sum_u"]), np.asarray(state["sum_w"])
-        self.count = np.asarray(state["count"], dtype=np.int64)
+        sum_u = np.asarray(state["sum_u"], dtype=float)
+        sum_w = np.asarray(state["sum_w"], dtype=float)
+        count = np.asarray(state["count"], dtype=np.int64)
+        if count.ndim == 2 and self.n_slots == 1:  # a checkpoint from before per-period slots
+            sum_u, sum_w, count = sum_u[None], sum_w[None], count[None]
+            slot_samples = [int(state["samples"])]
+        else:
+            slot_samples = state.get("slot_samples")
+        if count.shape != self.count.shape or slot_samples is None:
+            raise CheckpointMismatch(
+                f"the checkpoint's streaming grid is {count.shape}, the case's "
+                f"{self.count.shape} (periods x nx x nz): it belongs to another streaming window")
+        self.sum_u, self.sum_w, self.count = sum_u, sum_w, count
+        self.slot_samples = np.asarray(slot_samples, dtype=np.int64)
         self.samples = int(state["samples"])
 
     def finalize(self, sim) -> None:

@@ -186,7 +186,8 @@ def run_case(case: Case, out_dir: Path | None = None, progress: bool = True,
     }
     if streaming_info is not None:
         summary["streaming"] = {k: streaming_info[k] for k in (
-            "n_cells", "cell_spacing", "secondary_cell_at_toe", "max_mean_speed")}
+            "n_cells", "n_candidates", "periods_used", "cell_spacing", "secondary_cell_at_toe",
+            "secondary_at_toe", "se_u_median", "max_mean_speed")}
     write_json(out / "summary.json", summary)
     return RunResult(summary, out, model, scene, energy.rows if energy else None)
 

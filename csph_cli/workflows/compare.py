@@ -109,24 +109,48 @@ def measure(run: dict) -> dict:
             "cell_spacing_over_quarter_L": sm.get("cell_spacing_over_quarter_L", math.nan),
             "secondary_cell_at_toe": sm.get("secondary_cell_at_toe"),
             "streaming_noise_ratio": sm.get("noise_ratio", math.nan),
+            # the error bars (streaming.json from before them has none of these)
+            "n_candidates": sm.get("n_candidates"),
+            "secondary_at_toe": sm.get("secondary_at_toe"),
+            "secondary_at_toe_confidence": sm.get("secondary_at_toe_confidence"),
+            "streaming_periods": sm.get("periods_used"),
+            "streaming_significance": sm.get("significance"),
+            "se_u_median": sm.get("se_u_median", math.nan),
             "particles": s["n_fluid"] + s["n_boundary"], "wall_time_s": s["wall_time_s"],
             "spacing": s.get("spacing"), "status": s["status"]}
 
 
 HEADER = ["case", "slope", "Kr (fit)", "Kr (gauges)", "u_bed toe (m/s)", "u_bed 1st node (m/s)",
-          "max streaming (m/s)", "cells", "spacing/(L/4)", "secondary at toe", "noise ratio",
-          "particles", "wall (s)"]
+          "max streaming (m/s)", "cells found", "spacing/(L/4)", "secondary at toe", "periods",
+          "SE u (m/s)", "noise ratio", "particles", "wall (s)"]
 
 
-def row(m: dict) -> list:
+def streaming_columns(m: dict) -> tuple[str, str]:
+    """The 'cells found' and 'secondary at toe' cells of the table: found of extrema and the
+    toe verdict with its confidence where there are error bars; else (one period, or a
+    streaming.json from before the error bars) the extrema marked n.s."""
+    rule = m.get("streaming_significance") or {}
+    if rule.get("determined"):
+        verdict = m["secondary_at_toe"]
+        conf = m.get("secondary_at_toe_confidence")
+        if conf is not None:
+            verdict += f" ({100 * conf:.0f} %)"
+        return f"{m['n_cells']} of {m['n_candidates']}", verdict
+    if m.get("secondary_at_toe") is not None:  # error bars undetermined: nothing is found
+        return f"0 of {m['n_candidates']} (n.s.)", m["secondary_at_toe"]
     secondary = {True: "yes", False: "no", None: "-"}[m["secondary_cell_at_toe"]]
     noisy = not m["streaming_noise_ratio"] < NOISE_LIMIT
     if noisy:  # extrema of a noise-dominated field are not cells: say so beside them
         secondary += " (n.s.)"
+    return f"{m['n_cells']}{' (n.s.)' if noisy else ''}", secondary
+
+
+def row(m: dict) -> list:
+    cells, secondary = streaming_columns(m)
     return [m["name"], m["slope"], m["Kr"], m["Kr_gauges"], m["u_bed_toe"], m["u_bed_first_node"],
-            m["max_streaming_speed"], f"{m['n_cells']}{' (n.s.)' if noisy else ''}",
-            m["cell_spacing_over_quarter_L"], secondary, m["streaming_noise_ratio"],
-            m["particles"], m["wall_time_s"]]
+            m["max_streaming_speed"], cells, m["cell_spacing_over_quarter_L"], secondary,
+            m.get("streaming_periods"), m.get("se_u_median", math.nan),
+            m["streaming_noise_ratio"], m["particles"], m["wall_time_s"]]
 
 
 def compare(run_dirs: list[Path], out: Path, echo=print) -> list[dict]:
@@ -161,33 +185,66 @@ def compare(run_dirs: list[Path], out: Path, echo=print) -> list[dict]:
         + "; ".join(f"{m['name']} {m['window_s'][0]:.2f}-{m['window_s'][1]:.2f} s"
                     + ("" if m["window_clean"] else " (not clean: run too short)")
                     for m in results) + ".", "",
-        "Streaming cells come from the stream function of the period-mean flow minus its depth "
-        "mean, over one wave length in front of the toe; the noise ratio is the RMS cell-to-cell "
-        "scatter of the mean u over its smoothed RMS: above 0.5 the field is mostly particle "
-        "noise and the cells found in it are not significant (marked n.s.).", "",
+        "Streaming cells come from the stream function psi of the period-mean flow minus its "
+        "depth mean, over one wave length in front of the toe. Each period is averaged apart; "
+        "SE = std of the period means / sqrt(N). An extremum of psi counts as a found cell when "
+        "|psi| / SE(psi) passes the two-sided Student-t (N - 1 dof) quantile at 0.05 / (wet grid "
+        "points of the region): family-wise 95 % (docs/slopes.md, 'How significance is "
+        "judged'); 'cells found' is found of extrema, the secondary verdict carries its "
+        "confidence. With one period there is no error bar: nothing is found (n.s.). The noise "
+        "ratio (RMS cell-to-cell scatter of the mean u over its smoothed RMS) is kept beside it.",
+        "",
         "![near-bed velocity](near_bed_velocity.png)", "",
         "![streaming at the toe](streaming_panels.png)", ""]))
     return results
 
 
 def streaming_panels(runs: list[dict], results: list[dict], out: Path) -> None:
-    fig, axes = figure(1, len(runs), figsize=(5 * len(runs), 3.2), squeeze=False)
-    for ax, run, m in zip(axes[0], runs, results, strict=True):
+    """The slopes side by side on one scale: the same x-extent relative to the toe (-0.4 L to
+    +0.15 L of the first run's L), one colour scale for the speed of the mean flow, the bed,
+    the breakwater face and still water, streamlines, the found cells and the standing wave's
+    antinodes and nodes (docs/slopes.md)."""
+    from ..output.report import draw_flume
+    from ..output.streaming import draw_streaming, flume, reflection_x, speed_norm, standing_marks
+
+    fig, axes = figure(1, len(runs), figsize=(5 * len(runs), 3.6), squeeze=False)
+    length = results[0]["L"]
+    lo, hi = -0.4 * length, 0.15 * length
+    panels = []
+    for run, m in zip(runs, results, strict=True):
         path = run["dir"] / "streaming.nc"
         if not path.exists():
-            ax.set_title(f"{m['name']}: no streaming.nc")
+            panels.append(None)
             continue
         with xr.open_dataset(path) as ds:
             x, z = ds["x"].values, ds["z"].values
             u, w = ds["u_mean"].values, ds["w_mean"].values
-        lo, hi = m["toe_x"] - 0.4 * m["L"], m["toe_x"] + 0.15 * m["L"]
-        sel = (x >= lo) & (x <= hi)
-        X, Z = np.meshgrid(x[sel], z, indexing="ij")
-        sp = np.hypot(u[sel], w[sel])
-        ax.quiver(X, Z, u[sel], w[sel], sp, cmap="viridis")
+            still = float(ds.attrs.get("still_level_m", run["case"]["fluid"]["depth"]))
+        sel = (x >= m["toe_x"] + lo) & (x <= m["toe_x"] + hi)
+        panels.append((x, z, u, w, still, np.hypot(u[sel], w[sel])))
+    norm = speed_norm([p[5] for p in panels if p is not None])
+    depth = max(float(r["case"]["fluid"]["depth"]) for r in runs)
+    mesh = None
+    for ax, run, m, panel in zip(axes[0], runs, results, panels, strict=True):
+        if panel is None:
+            ax.set_title(f"{m['name']}: no streaming.nc")
+            continue
+        x, z, u, w, still, _ = panel
+        toe = m["toe_x"]
+        fl = flume(run["case"])
+        antinodes, nodes = standing_marks(reflection_x(fl, still), m["L"], toe + lo, toe + hi,
+                                          fl["ahead"])
+        cells = (run["streaming"] or {}).get("cells", [])
+        mesh = draw_streaming(ax, x, z, u, w, cells, antinodes, nodes, norm, toe + lo, toe + hi,
+                              shift=toe)
+        draw_flume(ax, fl["walls"], fl["solid"], still, (toe + lo, toe + hi), shift=toe)
         ax.set_xlim(lo, hi)
-        ax.set_ylim(0, run["case"]["fluid"]["depth"] * 1.3)
-        ax.set_title(f"{m['name']} ({m['slope']})")
-        ax.set_xlabel("x (m)")
+        ax.set_ylim(0, depth * 1.3)
+        cols = streaming_columns(m)
+        ax.set_title(f"{m['name']} ({m['slope']}): cells {cols[0]}\nsecondary at toe: "
+                     f"{cols[1]}", fontsize=9)
+        ax.set_xlabel("x - x_toe (m)")
     axes[0][0].set_ylabel("z (m)")
+    if mesh is not None:
+        fig.colorbar(mesh, ax=axes[0][-1], label="mean speed (m/s), all panels")
     save(fig, out / "streaming_panels.png")
