@@ -188,7 +188,8 @@ def check(case_file: Path = typer.Argument(..., help="YAML case file"),
         err.print(f"[yellow]warning:[/] {w}", highlight=False, soft_wrap=True)
 
 
-VALIDATIONS = ("zhang2001", "still_tank", "propagation", "dambreak", "ablation")
+VALIDATIONS = ("zhang2001", "still_tank", "propagation", "dambreak", "ablation", "streaming",
+               "absorption")
 SCHEMES = ("paper", "modern")
 
 
@@ -201,7 +202,8 @@ def _validation_sph(scheme: str) -> dict:
 
 
 def _run_validation(name: str, out: Path, spacing: float | None, sweep_dx: list | None,
-                    end: float | None, sph: dict | None) -> Path:
+                    end: float | None, sph: dict | None, scheme_given: bool = False,
+                    runs: list[Path] | None = None) -> Path:
     """Dispatch to the validation; returns its report."""
     progress = sys.stderr.isatty()
     if name == "still_tank":
@@ -218,6 +220,18 @@ def _run_validation(name: str, out: Path, spacing: float | None, sweep_dx: list 
 
         run_ablation(out, spacing=spacing, echo=typer.echo)
         return out / "ablation.md"
+    elif name == "streaming":  # both schemes unless --scheme is given
+        from .workflows.validate.streaming import run_streaming
+
+        schemes = (sph["scheme"],) if scheme_given else ("paper", "modern")
+        run_streaming(out, schemes=schemes, spacing=spacing, runs=runs, progress=progress,
+                      echo=typer.echo)
+    elif name == "absorption":
+        from .workflows.validate.absorption import run_absorption
+
+        run_absorption(out, spacing=spacing,
+                       runs=dict(zip(("zone", "wall", "rigid"), runs, strict=True))
+                       if runs else None, progress=progress, echo=typer.echo)
     elif name == "dambreak":
         from .workflows.validate.dambreak import run_dambreak
 
@@ -241,13 +255,27 @@ def validate(name: str = typer.Argument(..., help=" | ".join(VALIDATIONS)),
                                           help="zhang2001: a sweep, e.g. 0.04,0.03,0.02"),
              end: float = typer.Option(None, "--end", help="override the simulated time"),
              out: Path = typer.Option(None, "--out", help="default runs/validate/<name>"),
-             scheme: str = typer.Option("paper", "--scheme",
-                                        help="sph.scheme of every run: paper | modern"),
+             scheme: str = typer.Option(None, "--scheme",
+                                        help="sph.scheme of every run: paper | modern "
+                                        "(default paper; streaming: both)"),
+             runs: list[Path] = typer.Option(None, "--from",
+                                             help="streaming, absorption: measure these "
+                                             "finished run folders instead of running "
+                                             "(absorption: zone, wall, rigid)"),
              threads: int = ThreadsOption):
     """Run a validation against published references; writes report.md and validation.json."""
     if name not in VALIDATIONS:
         _fail(f"validate: unknown validation {name!r}; allowed: {', '.join(VALIDATIONS)}")
-    sph = _validation_sph(scheme)
+    scheme_given = scheme is not None
+    sph = _validation_sph(scheme or "paper")
+    if runs and name not in ("streaming", "absorption"):
+        _fail(f"--from: only for the streaming and absorption validations, not {name}")
+    if runs and name == "absorption" and len(runs) != 3:
+        _fail("--from: absorption takes three run folders, in this order: zone, wall, rigid")
+    for r in runs or []:
+        if name == "streaming" and not (r / "streaming.nc").exists():
+            _fail(f"--from {r}: no streaming.nc there (a finished run with "
+                  "analysis.steady_streaming); allowed: run folders of the vertical-wall case")
     _threads(threads)
     out = out or Path("runs") / "validate" / name
     sweep_dx = None
@@ -264,7 +292,7 @@ def validate(name: str = typer.Argument(..., help=" | ".join(VALIDATIONS)),
     if end is not None and end <= 0:
         _fail(f"--end: {end:g}; allowed: > 0")
     try:
-        report = _run_validation(name, out, spacing, sweep_dx, end, sph)
+        report = _run_validation(name, out, spacing, sweep_dx, end, sph, scheme_given, runs)
     except CaseError as exc:  # e.g. a --scheme the case schema does not know (yet)
         _fail(str(exc))
     typer.echo(f"report: {report}")

@@ -1,7 +1,18 @@
 # The breakwater-slope study (docs/slopes.md): the three slopes, each with the paper's scheme
-# and the modern one. `make sweep` runs it; `make sweep SPACING=0.02` a coarser one.
+# (to reproduce the paper) and the modern one (to answer it), side by side. Beyond the paper's
+# cases: the paddle absorbs what the breakwater sends back (so the flume becomes periodic), and
+# the streaming is averaged over 10 periods of that steady state, from 9 T = 21.69 s (the
+# ramp, 4.82 s, plus a round trip of the 8 m to the toe at c_g 1.545 m/s, 10.4 s, plus one more
+# for the absorber to settle; docs/slopes.md measures the incident wave period by period).
+# `make sweep` runs it; `make sweep SPACING=0.03` a coarser one.
 # Case paths are relative to the folder csph is run from (the repository's root here).
 name: slopes
 cases: [cases/slope_vertical.yaml, cases/slope_1to2.yaml, cases/slope_2to1.yaml]
 parameters:
   sph.scheme: [paper, modern]
+set:
+  geometry.wavemaker.absorption: active
+  time.end: 45.79
+  analysis.steady_streaming: {start: 21.69, periods: 10, cell: 0.02}
+  output.frames_every: 1.0
+  output.checkpoint_every: 4.82

@@ -127,3 +127,19 @@ def test_miche_limit():
     assert th.breaking_steepness_limit(2.0, 500.0) / th.wavelength(2.0, 500.0) == pytest.approx(
         0.142, 1e-9
     )
+
+
+def test_bed_streaming_is_longuet_higgins_formula():
+    """u_s = -(3 / (4 omega)) U0 dU0/dx with U0 the near-bed orbital amplitude, and its size
+    for the paper's Table 3 wave (H 0.06 m standing, T 2.41 s, d 0.3 m): 2.3 cm/s at L/8."""
+    height, period, depth = 0.06, 2.41, 0.3
+    k, omega = th.wavenumber(period, depth), 2 * np.pi / period
+    x = np.linspace(0.05, 0.45, 9) * (2 * np.pi / k)  # inside (0, L/2), sin kx > 0
+    dx = 1e-6
+    u0 = th.standing_wave_u_amplitude(x, 0.0, height, period, depth)
+    du0 = (th.standing_wave_u_amplitude(x + dx, 0.0, height, period, depth)
+           - th.standing_wave_u_amplitude(x - dx, 0.0, height, period, depth)) / (2 * dx)
+    us = th.standing_wave_bed_streaming(x, height, period, depth)
+    np.testing.assert_allclose(us, -0.75 / omega * u0 * du0, rtol=1e-6, atol=1e-9)
+    eighth = 0.25 * np.pi / k
+    assert abs(th.standing_wave_bed_streaming(eighth, height, period, depth) + 0.02308) < 5e-5

@@ -194,3 +194,20 @@ def group_velocity(period: float, depth: float, g: float = G) -> float:
     k = wavenumber(period, depth, g)
     kd = k * depth
     return _omega(period) / k * 0.5 * (1.0 + 2.0 * kd / math.sinh(2.0 * kd))
+
+
+def standing_wave_bed_streaming(x_from_wall, height: float, period: float, depth: float,
+                                g: float = G):
+    """Steady streaming at the edge of the bed's boundary layer under the standing wave of
+    `standing_wave_eta` (Longuet-Higgins 1953): u_s = -(3 / (4 omega)) U0 dU0/dx with the
+    near-bed orbital amplitude U0 = H omega sin(kx) / sinh(kd), i.e.
+
+        u_s = -(3/8) H^2 omega k / sinh^2(kd) sin(2 k x),
+
+    x from the wall, positive seaward: towards the antinodes (the wall at x = 0, then every
+    L/2), away from the nodes; cells of alternating sense every L/4 (Carter, Liu & Mei 1973).
+    Independent of the viscosity, for a boundary layer thin beside the depth."""
+    k = wavenumber(period, depth, g)
+    omega = _omega(period)
+    x = np.asarray(x_from_wall)
+    return -0.375 * height**2 * omega * k / math.sinh(k * depth) ** 2 * np.sin(2 * k * x)

@@ -84,6 +84,13 @@ class Wavemaker(_Model):
     ramp: NonNeg | None = None  # None -> 2 * period, filled in below so resolved cases show it
     # the side the fluid is on; None -> inferred from the walls (Geometry fills it in)
     facing: Literal["+x", "-x"] | None = None
+    # active absorption of the waves coming back (model/absorption.py); YAML reads off as false
+    absorption: Literal["none", "active"] = "none"
+
+    @field_validator("absorption", mode="before")
+    @classmethod
+    def _absorption_off(cls, v: object) -> object:
+        return "none" if v is False or v is None else v
 
     @model_validator(mode="after")
     def _check(self) -> Wavemaker:
@@ -144,10 +151,24 @@ class Breakwater(_Model):
         return float(self.slope)
 
 
+class DampingZone(_Model):
+    """Velocities relaxed towards zero between x[0] (nothing) and x[1] (the full rate, 1/s)."""
+    x: Annotated[list[Num], Field(min_length=2, max_length=2)]
+    rate: Pos = 10.0
+
+    @model_validator(mode="after")
+    def _length(self) -> DampingZone:
+        if self.x[0] == self.x[1]:
+            raise _fail("the zone has no length", key="x", got=self.x,
+                        allowed="[start, end] with start != end (start > end: a left-hand zone)")
+        return self
+
+
 class Geometry(_Model):
     walls: Annotated[list[Polyline], Field(min_length=1)]
     wavemaker: Wavemaker | None = None
     breakwater: Breakwater | None = None
+    damping_zone: DampingZone | None = None
 
     @model_validator(mode="after")
     def _facing(self) -> Geometry:

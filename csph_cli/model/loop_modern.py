@@ -5,18 +5,22 @@ correct (PEC), and numerical casualties retired or stopped."""
 
 import math
 
+from .absorption import absorb_step
 from .boundary_dynamic import clamp_boundary_density
 from .boundary_mdbc import mdbc_density
 from .casualties import retire_out_of_range
 from .cells import bin_particles, permute_carried
+from .damping import damp_velocity
 from .diffusion import renormalised_density_gradient
 from .eos import equation_of_state_all
 from .jit import serial
 from .paddle import move_paddle
 from .params import (
+    ABS_GAIN,
     BOUNDARY,
     BOUNDARY_LJ,
     BOUNDARY_MDBC,
+    DAMP_RATE,
     DIFFUSION,
     DIFFUSION_ANTUONO,
     DT_MIN,
@@ -69,6 +73,8 @@ def advance_modern(S, S2, prm, cstart, cell_of, cursor, order, t, t_stop, step, 
     casualties of `out_of_range: retire` go to record / count (casualties.py)."""
     n = S.shape[1]
     has_paddle = prm[PAD_TYPE] != PADDLE_NONE
+    absorbing = has_paddle and prm[ABS_GAIN] > 0.0  # geometry.wavemaker.absorption: active
+    damping = prm[DAMP_RATE] > 0.0  # geometry.damping_zone
     shepard_every = int(prm[SHEPARD_EVERY])
     shifting = prm[SHIFT_A] > 0.0
     taken, retired, swapped = 0, 0, False
@@ -129,6 +135,10 @@ def advance_modern(S, S2, prm, cstart, cell_of, cursor, order, t, t_stop, step, 
         t = t_stop if t + dt >= t_stop else t + dt
         step += 1
         taken += 1
+        if damping:
+            damp_velocity(S, n, prm, dt)
+        if absorbing:
+            absorb_step(S, prm, cstart, t, dt)
         if has_paddle:
             move_paddle(S, n, prm, t)
         finish_densities(S, n, prm)

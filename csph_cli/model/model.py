@@ -99,6 +99,20 @@ class Paddle:
     omega: float
     ramp: float
     direction: int = 1  # +1: the fluid is at larger x; -1: the mirror image
+    absorbing: "Absorber | None" = None
+
+
+@dataclass
+class Absorber:
+    """Constants of the active absorption (absorption.py), resolved from linear theory."""
+
+    gain: float  # G = omega / (H/S): paddle velocity per progressive wave elevation (1/s)
+    wavenumber: float  # k at the design period
+    still_level: float
+    scan_from: float  # z where the surface scan starts (mid-depth in front of the paddle)
+    limit: float  # the largest correction excursion (m)
+    quality: float = 2.0  # Q of the band-pass
+    mean_periods: float = 10.0  # the time constant of the slow mean taken out of D, / T
 
 
 @dataclass
@@ -173,6 +187,8 @@ class Model:
             self.prm[pm.PAD_ARM], self.prm[pm.PAD_AMP] = paddle.arm, 0.5 * paddle.stroke
             self.prm[pm.PAD_OMEGA], self.prm[pm.PAD_RAMP] = paddle.omega, paddle.ramp
             self.prm[pm.PAD_DIR] = paddle.direction
+            if paddle.absorbing is not None:
+                self._set_absorber(paddle.absorbing, paddle.omega)
         ncells = ncx * ncz
         self.cstart = np.zeros(ncells + 2, dtype=np.int64)
         self._cursor = np.zeros(ncells + 1, dtype=np.int64)
@@ -193,6 +209,25 @@ class Model:
         if paddle is not None:
             move_paddle(self.S, n, self.prm, 0.0)
         self.sort()
+
+    def _set_absorber(self, a: "Absorber", omega: float) -> None:
+        offset = 2.5 * self.physics.h  # the middle of the three surface points (absorption.py)
+        prm = self.prm
+        prm[pm.ABS_GAIN], prm[pm.ABS_OFFSET] = a.gain, offset
+        prm[pm.ABS_DELAY] = offset * a.wavenumber / omega
+        prm[pm.ABS_COS] = math.cos(a.wavenumber * offset)
+        prm[pm.ABS_Q], prm[pm.ABS_TAU] = a.quality, a.mean_periods * 2.0 * math.pi / omega
+        prm[pm.ABS_LIMIT], prm[pm.ABS_SWL], prm[pm.ABS_ZLO] = a.limit, a.still_level, a.scan_from
+
+    def set_damping_zone(self, start: float, end: float, rate: float) -> None:
+        """Relax fluid velocities between start (nothing) and end (rate, 1/s): damping.py."""
+        self.prm[pm.DAMP_A], self.prm[pm.DAMP_B], self.prm[pm.DAMP_RATE] = start, end, rate
+
+    @property
+    def paddle_correction(self) -> float:
+        """The absorption's correction to the paddle's excursion now (m; 0 without it)."""
+        prm = self.prm
+        return float(prm[pm.PAD_CX] + prm[pm.PAD_CU] * (self.t - prm[pm.PAD_CT]))
 
     @property
     def n(self) -> int:

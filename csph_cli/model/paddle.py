@@ -5,6 +5,9 @@ with ramp(t) = (1 - cos(pi t / t_ramp)) / 2 for t < t_ramp, else 1 (a smooth sta
 by theta(t) = asin(X(t) / arm), arm = d - hinge_z, so that its point at the still-water level moves
 by exactly X(t); a piston translates by X(t). X > 0 is towards the fluid: +x for a paddle with
 PAD_DIR = +1, -x for one facing -x (fluid at smaller x), whose motion is the mirror image.
+
+With active absorption (absorption.py) a correction X_c(t) = PAD_CX + PAD_CU (t - PAD_CT) is
+added to X(t); it is zero, and the motion exactly the prescribed one, otherwise.
 """
 
 import math
@@ -13,6 +16,9 @@ from .jit import kernel, parallel, prange
 from .params import (
     PAD_AMP,
     PAD_ARM,
+    PAD_CT,
+    PAD_CU,
+    PAD_CX,
     PAD_DIR,
     PAD_HZ,
     PAD_OMEGA,
@@ -37,9 +43,18 @@ def paddle_excursion(t, amp, omega, t_ramp):
 
 
 @kernel
-def flap_angle(t, amp, omega, t_ramp, arm):
-    """theta(t) and dtheta/dt of the flap (positive: top towards the fluid)."""
-    ex, dex = paddle_excursion(t, amp, omega, t_ramp)
+def excursion_now(prm, t):
+    """The paddle's excursion and velocity at the still-water level: the prescribed motion
+    plus the absorption's correction (zero unless absorbing)."""
+    ex, dex = paddle_excursion(t, prm[PAD_AMP], prm[PAD_OMEGA], prm[PAD_RAMP])
+    cu = prm[PAD_CU]
+    return ex + prm[PAD_CX] + cu * (t - prm[PAD_CT]), dex + cu
+
+
+@kernel
+def flap_angle(ex, dex, arm):
+    """theta and dtheta/dt of a flap whose still-water point is at excursion ex, speed dex
+    (positive: top towards the fluid)."""
     theta = math.asin(ex / arm)
     return theta, dex / (arm * math.cos(theta))
 
@@ -48,10 +63,10 @@ def flap_angle(t, amp, omega, t_ramp, arm):
 def move_paddle(S, n, prm, t):
     """Place the paddle particles at time t and give them the paddle's velocity."""
     kind = int(prm[PAD_TYPE])
-    amp, omega, t_ramp = prm[PAD_AMP], prm[PAD_OMEGA], prm[PAD_RAMP]
     d = -1.0 if prm[PAD_DIR] < 0.0 else 1.0  # an unset direction (0) is the usual +x
+    ex, dex = excursion_now(prm, t)
     if kind == PADDLE_FLAP:
-        theta, dtheta = flap_angle(t, amp, omega, t_ramp, prm[PAD_ARM])
+        theta, dtheta = flap_angle(ex, dex, prm[PAD_ARM])
         ct, st = math.cos(theta), d * math.sin(theta)
         w = d * dtheta
         hx, hz = prm[PAD_X], prm[PAD_HZ]
@@ -66,7 +81,6 @@ def move_paddle(S, n, prm, t):
                 nx, nz = S[NXR, i], S[NZR, i]
                 S[NX, i], S[NZ, i] = nx * ct + nz * st, -nx * st + nz * ct
     elif kind == PADDLE_PISTON:
-        ex, dex = paddle_excursion(t, amp, omega, t_ramp)
         for i in prange(n):
             if S[KIND, i] == PADDLE:
                 S[X, i], S[Z, i] = S[XR, i] + d * ex, S[ZR, i]

@@ -4,12 +4,16 @@ import math
 
 import numpy as np
 
+from .absorption import absorb_step
 from .cells import bin_particles, permute_carried
+from .damping import damp_velocity
 from .eos import equation_of_state
 from .jit import parallel, prange, serial
 from .paddle import move_paddle
 from .params import (
+    ABS_GAIN,
     CFL,
+    DAMP_RATE,
     DT_MIN,
     PAD_TYPE,
     PADDLE_NONE,
@@ -151,6 +155,8 @@ def advance(S, S2, prm, cstart, cell_of, cursor, order, t, t_stop, step, max_ste
     """
     n = S.shape[1]
     has_paddle = prm[PAD_TYPE] != PADDLE_NONE
+    absorbing = has_paddle and prm[ABS_GAIN] > 0.0  # geometry.wavemaker.absorption: active
+    damping = prm[DAMP_RATE] > 0.0  # geometry.damping_zone
     shepard_every = int(prm[SHEPARD_EVERY])
     taken, retired, swapped = 0, 0, False
     dt_smallest = math.inf
@@ -185,6 +191,10 @@ def advance(S, S2, prm, cstart, cell_of, cursor, order, t, t_stop, step, max_ste
         t = t_stop if t + dt >= t_stop else t + dt
         step += 1
         taken += 1
+        if damping:
+            damp_velocity(S, n, prm, dt)
+        if absorbing:
+            absorb_step(S, prm, cstart, t, dt)
         if has_paddle:
             move_paddle(S, n, prm, t)
         equation_of_state(S, n, prm)

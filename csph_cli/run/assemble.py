@@ -4,10 +4,10 @@ import math
 
 import numpy as np
 
-from ..analysis.theory import stroke_for_height
+from ..analysis.theory import stroke_for_height, wavemaker_height_to_stroke, wavenumber
 from ..case import Case
 from ..model.eos import tait_b
-from ..model.model import Model, Paddle, Physics
+from ..model.model import Absorber, Model, Paddle, Physics
 from ..scene import Scene, SceneError
 
 
@@ -50,9 +50,20 @@ def paddle_of(case: Case, scene: Scene) -> Paddle | None:
         raise SceneError(f"geometry.wavemaker: a flap stroke of {stroke:.3g} m would turn the "
                          f"flap past horizontal ({arm:.3g} m from hinge to still water); "
                          "allowed: stroke < 2 x that (a smaller height, or a piston)")
+    absorber = None
+    if wm.absorption == "active":
+        d, g = scene.still_level, case.gravity
+        amp = 0.5 * stroke
+        # the correction may double the excursion, but a flap stays short of 0.9 x horizontal
+        limit = amp if wm.type == "piston" else min(amp, 0.9 * arm - amp)
+        absorber = Absorber(
+            gain=(2.0 * math.pi / wm.period)
+            / wavemaker_height_to_stroke(wm.type, wm.period, d, hinge, g),
+            wavenumber=wavenumber(wm.period, d, g), still_level=d,
+            scan_from=0.5 * (hinge + d), limit=max(limit, 0.0))
     return Paddle(kind=wm.type, x=wm.x, hinge_z=hinge, arm=arm, stroke=stroke,
                   omega=2.0 * math.pi / wm.period, ramp=wm.ramp,
-                  direction=-1 if wm.facing == "-x" else 1)
+                  direction=-1 if wm.facing == "-x" else 1, absorbing=absorber)
 
 
 def build_model(case: Case, scene: Scene) -> Model:
@@ -61,6 +72,10 @@ def build_model(case: Case, scene: Scene) -> Model:
     if scene.fixed_normals is not None:
         normals = np.concatenate([scene.fixed_normals, scene.paddle_normals])
         wall_distance = np.concatenate([scene.fixed_wall_distance, scene.paddle_wall_distance])
-    return Model(scene.fluid_x, scene.fluid_z, scene.fluid_surface, scene.fixed, scene.paddle,
-                 scene.box, physics_of(case, scene), paddle_of(case, scene), normals,
-                 wall_distance)
+    model = Model(scene.fluid_x, scene.fluid_z, scene.fluid_surface, scene.fixed, scene.paddle,
+                  scene.box, physics_of(case, scene), paddle_of(case, scene), normals,
+                  wall_distance)
+    zone = case.geometry.damping_zone
+    if zone is not None:
+        model.set_damping_zone(zone.x[0], zone.x[1], zone.rate)
+    return model

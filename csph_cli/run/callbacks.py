@@ -12,10 +12,11 @@ from ..model import params as pm
 from ..model.averaging import accumulate_velocity
 from ..model.energy import energies
 from ..model.model import Model
-from ..model.paddle import flap_angle, paddle_excursion
+from ..model.paddle import excursion_now, flap_angle
 from ..model.state import FLUID, ID, KIND, PADDLE, RETIRED, ZR, U, W, X, Z
 from ..output import FrameWriter, GaugeWriter
 from ..output.atomic import atomic_path
+from ..output.summary import write_text
 from ..scene.geometry import crosses_segments, outside_convex
 
 
@@ -249,6 +250,7 @@ def save_checkpoint(path, model: Model, callbacks: list) -> None:
     meta = {"t": model.t, "step": model.step, "n_retired": model.n_retired,
             "dt_smallest": model.dt_smallest, "paddle_work": model.paddle_work,
             "n_casualties": model.n_casualties, "casualties": model.casualties,
+            "absorber": [float(model.prm[i]) for i in ABSORBER_STATE],
             "callbacks": [cb.state() for cb in callbacks]}
     with atomic_path(path, path.with_name(path.name + ".tmp.npz")) as tmp:
         np.savez(tmp, S=model.S, meta=np.array(json.dumps(meta)))
@@ -256,6 +258,11 @@ def save_checkpoint(path, model: Model, callbacks: list) -> None:
 
 class CheckpointMismatch(ValueError):
     """A checkpoint that belongs to another case or spacing."""
+
+
+# what the active absorber carries from step to step (model/absorption.py)
+ABSORBER_STATE = (pm.PAD_CX, pm.PAD_CU, pm.PAD_CT, pm.ABS_X1, pm.ABS_X2, pm.ABS_MEAN,
+                  pm.ABS_STARTED)
 
 
 def load_checkpoint(path, model: Model, callbacks: list) -> None:
@@ -270,6 +277,8 @@ def load_checkpoint(path, model: Model, callbacks: list) -> None:
     model.paddle_work = meta["paddle_work"]
     model.n_casualties = meta.get("n_casualties", 0)
     model.casualties = list(meta.get("casualties", []))
+    for i, value in zip(ABSORBER_STATE, meta.get("absorber", []), strict=False):
+        model.prm[i] = value
     for cb, state in zip(callbacks, meta["callbacks"], strict=True):
         cb.restore(state)
 
@@ -285,8 +294,9 @@ class PaddleLine:
         self.flap = int(prm[pm.PAD_TYPE]) == pm.PADDLE_FLAP
         self.x0, self.low, self.top = prm[pm.PAD_X], prm[pm.PAD_HZ], top_z
         self.facing = -1.0 if prm[pm.PAD_DIR] < 0 else 1.0
-        self.amp, self.omega, self.ramp, self.arm = (prm[pm.PAD_AMP], prm[pm.PAD_OMEGA],
-                                                     prm[pm.PAD_RAMP], prm[pm.PAD_ARM])
+        self.prm = prm  # live: the absorption's correction is read from it
+        # the reach of the motion: its amplitude plus the largest absorption correction
+        self.amp, self.arm = prm[pm.PAD_AMP] + prm[pm.ABS_LIMIT], prm[pm.PAD_ARM]
 
     def swept(self) -> np.ndarray:
         """Corners of the convex region the line sweeps: the flap's fan about its hinge, or
@@ -303,14 +313,52 @@ class PaddleLine:
     def behind(self, x, z, t: float) -> np.ndarray:
         """Whether each point is on the far side of the line from the fluid, within its height."""
         if self.flap:
-            theta, _ = flap_angle(t, self.amp, self.omega, self.ramp, self.arm)
+            theta, _ = flap_angle(*excursion_now(self.prm, t), self.arm)
             top = self.low + (self.top - self.low) * math.cos(theta)
             x_line = self.x0 + self.facing * (z - self.low) * math.tan(theta)
         else:
             top = self.top
-            x_line = self.x0 + self.facing * paddle_excursion(t, self.amp, self.omega,
-                                                              self.ramp)[0]
+            x_line = self.x0 + self.facing * excursion_now(self.prm, t)[0]
         return (z >= self.low) & (z <= top) & (self.facing * (x - x_line) < 0)
+
+
+class PaddleTrack:
+    """The absorbing paddle's excursion at the still-water level, target and correction, a
+    number of times a period (paddle.csv), and its drift for the summary."""
+
+    samples_per_period = 50
+
+    def __init__(self, model: Model, path, period: float):
+        self.model, self.path, self.period = model, path, period
+        self.interval = period / self.samples_per_period
+        self.rows: list[tuple[float, float, float]] = []
+
+    def __call__(self, sim) -> None:
+        m = self.model
+        target = excursion_now(m.prm, m.t)[0] - m.paddle_correction
+        self.rows.append((m.t, target, m.paddle_correction))
+
+    def state(self):
+        return {"rows": self.rows}
+
+    def restore(self, state) -> None:
+        self.rows = [tuple(r) for r in state["rows"]]
+
+    def finalize(self, sim) -> None:
+        lines = ["t,target_excursion,correction"]
+        lines += [f"{t:.6f},{a:.6e},{c:.6e}" for t, a, c in self.rows]
+        write_text(self.path, "\n".join(lines) + "\n")
+
+    def summary(self) -> dict:
+        """The correction's mean over the last 10 periods (the drift) and its largest size."""
+        if not self.rows:
+            return {}
+        t, _, corr = np.asarray(self.rows).T
+        last = t >= t[-1] - 10.0 * self.period
+        return {"stroke": float(2.0 * self.model.prm[pm.PAD_AMP]),
+                "correction_mean_last_10_periods": float(corr[last].mean()),
+                "correction_rms": float(np.sqrt(np.mean(corr ** 2))),
+                "correction_max": float(np.abs(corr).max())}
 
 
 class StabilityWatch:

@@ -21,6 +21,7 @@ from .callbacks import (
     EnergyMonitor,
     FrameOutput,
     GaugeOutput,
+    PaddleTrack,
     Progress,
     StabilityWatch,
     StreamingAverage,
@@ -134,6 +135,10 @@ def run_case(case: Case, out_dir: Path | None = None, progress: bool = True,
                                       scene.still_level + 0.5 * (ztop - scene.still_level)))
         callbacks.append(streaming)
     wm = case.geometry.wavemaker
+    track = None
+    if wm is not None and wm.absorption == "active":
+        track = PaddleTrack(model, out / "paddle.csv", wm.period)
+        callbacks.append(track)
     watch = StabilityWatch(model, scene.segments, wm.top_z if wm is not None else None)
     callbacks.append(watch)
     energy = None
@@ -184,6 +189,8 @@ def run_case(case: Case, out_dir: Path | None = None, progress: bool = True,
         "diagnosis": outcome.diagnosis or None,
         "finished_at": time.strftime("%Y-%m-%dT%H:%M:%S"), "pid": os.getpid(),
     }
+    if track is not None:
+        summary["absorption"] = track.summary()
     if streaming_info is not None:
         summary["streaming"] = {k: streaming_info[k] for k in (
             "n_cells", "n_candidates", "periods_used", "cell_spacing", "secondary_cell_at_toe",

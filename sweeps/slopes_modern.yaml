@@ -1,0 +1,18 @@
+# The breakwater-slope study (docs/slopes.md): the three slopes, each with the paper's scheme
+# (to reproduce the paper) and the modern one (to answer it), side by side. Beyond the paper's
+# cases: the paddle absorbs what the breakwater sends back (so the flume becomes periodic), and
+# the streaming is averaged over 10 periods of that steady state, from 9 T = 21.69 s (the
+# ramp, 4.82 s, plus a round trip of the 8 m to the toe at c_g 1.545 m/s, 10.4 s, plus one more
+# for the absorber to settle; docs/slopes.md measures the incident wave period by period).
+# The modern scheme alone, for a finer spacing than the pair (make sweep-fine SPACING=0.02).
+# Case paths are relative to the folder csph is run from (the repository's root here).
+name: slopes_modern
+cases: [cases/slope_vertical.yaml, cases/slope_1to2.yaml, cases/slope_2to1.yaml]
+parameters:
+  sph.scheme: [modern]
+set:
+  geometry.wavemaker.absorption: active
+  time.end: 45.79
+  analysis.steady_streaming: {start: 21.69, periods: 10, cell: 0.02}
+  output.frames_every: 1.0
+  output.checkpoint_every: 4.82

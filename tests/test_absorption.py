@@ -1,0 +1,134 @@
+"""Active absorption at the paddle and the passive damping zone, on small real flumes."""
+
+import math
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from csph_cli.analysis.theory import wavenumber
+from csph_cli.analysis.wave_separation import by_period, paddle_re_reflection, separate
+from csph_cli.case import CaseError, case_from_dict
+from csph_cli.model import params as pm
+from csph_cli.model.damping import damp_velocity
+from csph_cli.model.state import FLUID, KIND, U, W, X, new_state
+from csph_cli.run.runner import run_case
+
+PERIOD, DEPTH = 1.2, 0.2
+GAUGES = [0.4, 0.6, 0.8, 1.0]
+
+
+def mini_flume(absorption: str, kind: str = "flap", end: float = 14.4) -> dict:
+    """1.3 wave lengths of flume closed by a vertical wall: every wave comes back to the paddle."""
+    return {
+        "name": f"mini_{kind}_{absorption}", "fluid": {"spacing": 0.04, "depth": DEPTH},
+        "geometry": {"walls": [[[-0.1, 0.0], [2.0, 0.0], [2.0, 0.4]]],
+                     "wavemaker": {"type": kind, "x": 0.0, "top_z": 0.4, "period": PERIOD,
+                                   "height": 0.03, "ramp": 2 * PERIOD,
+                                   "absorption": absorption}},
+        "sph": {"scheme": "modern"}, "time": {"end": end}, "output": {"frames_every": 0},
+        "gauges": {"every": 0.02, "points": [{"name": f"e{i}", "kind": "surface", "x": x}
+                                             for i, x in enumerate(GAUGES)]},
+    }
+
+
+def period_rms(out) -> np.ndarray:
+    """RMS surface elevation over the gauges, period by period."""
+    with xr.open_dataset(out / "gauges.nc") as ds:
+        t = ds.time.values
+        eta = np.column_stack([ds[f"e{i}"].values for i in range(len(GAUGES))])
+    rms = []
+    for start in np.arange(0.0, t[-1] - PERIOD + 1e-9, PERIOD):
+        win = eta[(t >= start) & (t < start + PERIOD)]
+        rms.append(np.sqrt(np.nanmean((win - np.nanmean(win, axis=0)) ** 2)))
+    return np.asarray(rms)
+
+
+def spread(values) -> float:
+    return float((np.max(values) - np.min(values)) / np.mean(values))
+
+
+@pytest.fixture(scope="module")
+def flume_runs(tmp_path_factory):
+    root = tmp_path_factory.mktemp("absorb")
+    return {a: run_case(case_from_dict(mini_flume(a), source="test"), root / a, progress=False)
+            for a in ("active", "none")}
+
+
+def test_with_absorption_the_standing_wave_settles_without_it_it_beats(flume_runs):
+    """Over periods 6-12 (after the first return of the wave) the absorbing flume's wave
+    energy stays within a few per cent; the rigid paddle's re-reflections make it beat (it
+    fell by a quarter here: measured 2.9 % against 24 %)."""
+    settled = spread(period_rms(flume_runs["active"].out_dir)[6:])
+    beating = spread(period_rms(flume_runs["none"].out_dir)[6:])
+    assert settled < 0.08
+    assert beating > 0.15
+    assert beating > 3 * settled
+
+
+def test_the_absorbing_paddle_does_not_drift(flume_runs):
+    """The correction's mean over the last periods stays a small fraction of the stroke
+    (measured -2.4 mm of a 70 mm stroke), and paddle.csv records it."""
+    result = flume_runs["active"]
+    info = result.summary["absorption"]
+    assert abs(info["correction_mean_last_10_periods"]) < 0.1 * info["stroke"]
+    assert info["correction_max"] > 0.05 * info["stroke"]  # it did absorb something
+    track = np.loadtxt(result.out_dir / "paddle.csv", delimiter=",", skiprows=1)
+    assert track.shape[1] == 3 and track[-1, 0] == pytest.approx(14.4, abs=0.05)
+    assert "absorption" not in flume_runs["none"].summary
+    assert not (flume_runs["none"].out_dir / "paddle.csv").exists()
+
+
+def test_a_piston_absorbs_too(tmp_path):
+    run = run_case(case_from_dict(mini_flume("active", "piston"), source="test"), tmp_path,
+                   progress=False)
+    assert run.summary["status"] == "ok"
+    assert spread(period_rms(tmp_path)[6:]) < 0.08
+    info = run.summary["absorption"]
+    assert abs(info["correction_mean_last_10_periods"]) < 0.1 * info["stroke"]
+
+
+def test_absorption_off_reads_yaml_false():
+    data = mini_flume("none")
+    data["geometry"]["wavemaker"]["absorption"] = False
+    assert case_from_dict(data, source="t").geometry.wavemaker.absorption == "none"
+    data["geometry"]["wavemaker"]["absorption"] = "passive"
+    with pytest.raises(CaseError, match="absorption"):
+        case_from_dict(data, source="t")
+
+
+def test_separation_recovers_incident_and_reflected_waves():
+    """A synthetic partial standing wave: A_I, A_R back to round-off, and the re-reflection
+    ratio of a known paddle reflection."""
+    omega, k = 2 * math.pi / PERIOD, wavenumber(PERIOD, DEPTH)
+    t = np.arange(0, 6 * PERIOD, 0.01)
+    x = np.linspace(0.2, 1.2, 8)
+    a_i, a_r = 0.02 * np.exp(0.3j), 0.008 * np.exp(-1.1j)
+    field = np.real((a_i * np.exp(-1j * k * x)[None] + a_r * np.exp(1j * k * x)[None])
+                    * np.exp(1j * omega * t)[:, None])
+    got_i, got_r = separate(t, field, x, omega, k, 0.0, t[-1])
+    assert got_i == pytest.approx(a_i, abs=1e-9) and got_r == pytest.approx(a_r, abs=1e-9)
+    alone = 0.018 * np.exp(0.3j)  # the same paddle in a flume that reflects nothing
+    assert paddle_re_reflection([a_i], [a_r], [alone])[0] == pytest.approx(0.002 / 0.008)
+    rows = by_period(t, field, x, PERIOD, k, 0.0)
+    assert len(rows["start"]) == 5
+    np.testing.assert_allclose(np.abs(rows["reflected"]), 0.008, rtol=1e-6)
+
+
+def test_the_damping_zone_ramps_from_nothing_to_its_rate():
+    S = new_state(4)
+    S[KIND] = FLUID
+    S[X] = [0.5, 1.0, 1.5, 2.5]  # before, at the start, half-way, beyond the end
+    S[U], S[W] = 1.0, -1.0
+    prm = pm.pack(damp_a=1.0, damp_b=2.0, damp_rate=10.0)
+    damp_velocity(S, 4, prm, 0.01)
+    expected = np.exp(-10.0 * np.array([0.0, 0.0, 0.25, 1.0]) * 0.01)
+    np.testing.assert_allclose(S[U], expected, rtol=1e-14)
+    np.testing.assert_allclose(S[W], -expected, rtol=1e-14)
+
+
+def test_a_damping_zone_without_length_is_refused():
+    data = mini_flume("none")
+    data["geometry"]["damping_zone"] = {"x": [1.5, 1.5]}
+    with pytest.raises(CaseError, match="damping_zone"):
+        case_from_dict(data, source="t")
