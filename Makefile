@@ -8,7 +8,7 @@ CASE ?= cases/slope_2to1.yaml
 SPACING ?=
 SPACING_ARG := $(if $(SPACING),--spacing $(SPACING),)
 
-.PHONY: run test lint bench validate sweep check-cases clean
+.PHONY: run test lint bench validate validate-study sweep check-cases clean
 
 $(BIN)/activate:
 	$(PYTHON) -m venv $(VENV)
@@ -44,6 +44,12 @@ validate: $(VENV)/.installed
 	$(BIN)/csph validate still_tank
 	$(BIN)/csph validate propagation
 	$(BIN)/csph validate dambreak
+
+# the absorbing paddle and the damping zone (3 runs, about 20 min on one core), and the vertical
+# wall's bed streaming against Longuet-Higgins, both schemes (2 runs, about 40 min on 2 cores)
+validate-study: $(VENV)/.installed
+	$(BIN)/csph validate absorption
+	$(BIN)/csph validate streaming
 
 # the breakwater-slope study: sweeps/slopes.yaml (the three slopes x the paper's and the modern
 # scheme) on a local Dask cluster, one run a core (docs/sweep.md), then the report.

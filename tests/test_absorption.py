@@ -132,3 +132,19 @@ def test_a_damping_zone_without_length_is_refused():
     data["geometry"]["damping_zone"] = {"x": [1.5, 1.5]}
     with pytest.raises(CaseError, match="damping_zone"):
         case_from_dict(data, source="t")
+
+
+def test_the_streaming_fit_recovers_longuet_higgins():
+    """`csph validate streaming`'s fit: on the theory's own bed streaming (plus an offset) the
+    amplitude comes back exactly and the cells' spacing at L/4."""
+    from csph_cli.analysis.theory import standing_wave_bed_streaming
+    from csph_cli.workflows.validate import streaming as vs
+
+    k = wavenumber(vs.PERIOD, vs.DEPTH)
+    xw = np.linspace(0.02, 2 * np.pi / k, 60)
+    u = standing_wave_bed_streaming(xw, 0.05, vs.PERIOD, vs.DEPTH) + 0.001
+    a, b, c = vs.fit_row(xw, u, 2 * k)
+    expected = -0.375 * 0.05 ** 2 * (2 * np.pi / vs.PERIOD) * k / np.sinh(k * vs.DEPTH) ** 2
+    assert a == pytest.approx(expected, rel=1e-9) and abs(b) < 1e-12
+    assert c == pytest.approx(0.001, rel=1e-9)
+    assert np.pi / vs.best_wavenumber(xw, u, k) == pytest.approx(0.25 * 2 * np.pi / k, rel=0.01)
