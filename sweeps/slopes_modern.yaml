@@ -4,7 +4,9 @@
 # the streaming is averaged over 10 periods of that steady state, from 9 T = 21.69 s (the
 # ramp, 4.82 s, plus a round trip of the 8 m to the toe at c_g 1.545 m/s, 10.4 s, plus one more
 # for the absorber to settle; docs/slopes.md measures the incident wave period by period).
-# The modern scheme alone, for a finer spacing than the pair (make sweep-fine SPACING=0.02).
+# The modern scheme alone, at a finer spacing than the pair (docs/slopes.md ran it at dx 0.02:
+# the vertical wall and 2:1 first, two at a time, then 1:2 on its own, reusing those two).
+#   csph sweep sweeps/slopes_modern.yaml --set fluid.spacing=0.02
 # Case paths are relative to the folder csph is run from (the repository's root here).
 name: slopes_modern
 cases: [cases/slope_vertical.yaml, cases/slope_1to2.yaml, cases/slope_2to1.yaml]

@@ -158,3 +158,16 @@ def test_set_bad_input_is_one_line(bad, words):
     r = runner.invoke(app, ["check", "cases/dambreak.yaml", "--set", bad])
     assert r.exit_code == 2
     assert words in r.output and "Traceback" not in r.output
+
+
+def test_validate_from_is_checked_before_anything_runs(tmp_path):
+    """--from: only for streaming and absorption, three folders for absorption, and a streaming
+    folder must hold streaming.nc; each a one-line error, exit 2."""
+    cases = [(["validate", "zhang2001", "--from", str(tmp_path)], "--from"),
+             (["validate", "absorption", "--from", str(tmp_path)], "three run folders"),
+             (["validate", "streaming", "--from", str(tmp_path)], "no streaming.nc")]
+    for args, needle in cases:
+        result = runner.invoke(app, args)
+        assert result.exit_code == 2, result.output
+        lines = [line for line in result.output.splitlines() if line.strip()]
+        assert len(lines) == 1 and needle in lines[0], result.output
