@@ -148,3 +148,20 @@ def test_the_streaming_fit_recovers_longuet_higgins():
     assert a == pytest.approx(expected, rel=1e-9) and abs(b) < 1e-12
     assert c == pytest.approx(0.001, rel=1e-9)
     assert np.pi / vs.best_wavenumber(xw, u, k) == pytest.approx(0.25 * 2 * np.pi / k, rel=0.01)
+
+
+def test_a_damping_zone_reflects_little(tmp_path):
+    """The mini flume opened into a damping zone one wave length long (1.5 m, rate 10/s) instead
+    of the wall: over periods 6-12 the reflected wave at the gauges is a few per cent of the
+    incident one (measured 0.029-0.050, mean 0.038, here; 0.024 in `csph validate absorption`'s
+    longer zone and finer flume), where the wall gives 0.64-0.99 in the same windows."""
+    data = mini_flume("none")
+    data["geometry"]["walls"] = [[[-0.1, 0.0], [3.5, 0.0], [3.5, 0.4]]]
+    data["geometry"]["damping_zone"] = {"x": [2.0, 3.5]}
+    run_case(case_from_dict(data, source="test"), tmp_path, progress=False)
+    with xr.open_dataset(tmp_path / "gauges.nc") as ds:
+        t = ds.time.values
+        eta = np.column_stack([ds[f"e{i}"].values for i in range(len(GAUGES))])
+    rows = by_period(t, eta, np.array(GAUGES), PERIOD, wavenumber(PERIOD, DEPTH), 6 * PERIOD)
+    kr = np.abs(rows["reflected"]) / np.abs(rows["incident"])
+    assert kr.mean() < 0.08, kr
