@@ -349,7 +349,8 @@ def stability(out: Path = typer.Option(Path("runs/stability"), "--out", help="re
               threads: int = ThreadsOption,
               scheme: str = typer.Option("paper", "--scheme", help="paper | modern"),
               only: str = typer.Option(None, "--only",
-                                       help="these scenes only, comma separated, in order")):
+                                       help="these scenes only, comma separated, in order"),
+              sets: list[str] = SetOption):
     """Run the matrix of stiff and extreme scenes; writes stability.md and stability.json."""
     _threads(threads)
     from .workflows.stability import stability as run_matrix
@@ -358,8 +359,9 @@ def stability(out: Path = typer.Option(Path("runs/stability"), "--out", help="re
         _fail(f"--scheme: {scheme!r}; allowed: paper, modern")
     names = [v.strip() for v in only.split(",") if v.strip()] if only else None
     try:
-        run_matrix(out, quick=quick, echo=typer.echo, scheme=scheme, only=names)
-    except ValueError as exc:
+        run_matrix(out, quick=quick, echo=typer.echo, scheme=scheme, only=names,
+                   sets=parse_sets(sets))
+    except (ValueError, CaseError) as exc:
         _fail(str(exc))
     typer.echo(f"report: {out / 'stability.md'}")
 

@@ -125,3 +125,20 @@ def test_a_run_that_loses_fluid_is_not_ok(tmp_path):
         (s["n_leaked"] + s["n_escaped"] + s["n_casualties"]) / s["n_fluid"])
     assert "warning:" in result.output and "of the fluid was lost" in result.output
     assert verdict(s).startswith("leaks")
+
+
+def test_stability_set_overrides_every_scene(tmp_path):
+    """`csph stability --set KEY=VALUE` reaches the scenes' cases (here a shorter end) and is
+    recorded; an unknown key is one CaseError before anything runs."""
+    import json
+
+    from csph_cli.case import CaseError
+    from csph_cli.workflows.stability import stability
+
+    stability(tmp_path, quick=True, only=["still_long"], scheme="modern",
+              sets={"time.end": 0.02}, echo=lambda *a: None)
+    data = json.loads((tmp_path / "stability.json").read_text())
+    assert data["set"] == {"time.end": 0.02}
+    assert data["scenes"][0]["t_end"] == pytest.approx(0.02)
+    with pytest.raises(CaseError, match="sph.viscosty"):
+        stability(tmp_path / "bad", quick=True, only=["still_long"], sets={"sph.viscosty": 1})

@@ -215,6 +215,12 @@ def _apply_overrides(data: dict, overrides: dict, source: str) -> None:
                 node = node[part]
 
 
+def apply_overrides(data: dict, overrides: dict, source: str) -> None:
+    """`--set` overrides into a raw case dict built in code (one CaseError line if a key is
+    unknown), as `load_case` does for a file."""
+    _apply_overrides(data, overrides, source)
+
+
 def load_case(path: str | Path, overrides: dict | None = None) -> Case:
     """Read, parse and validate a case file; ``overrides`` maps dotted keys to new values."""
     source = str(path)

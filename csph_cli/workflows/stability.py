@@ -14,6 +14,7 @@ from pathlib import Path
 import numpy as np
 
 from ..case import case_from_dict
+from ..case.loader import apply_overrides
 from ..output import write_json, write_text
 from ..output.report import figure, markdown_table, save, text_table
 from ..run.runner import run_case
@@ -141,10 +142,11 @@ HEADER = ["scene", "what", "end", "dt min (s)", "dt median (s)", "max |rho/rho0-
 
 
 def stability(out: Path, quick: bool = False, density_diffusion: float = 0.1,
-              echo=print, scheme: str = "paper", only: list[str] | None = None) -> dict:
+              echo=print, scheme: str = "paper", only: list[str] | None = None,
+              sets: dict | None = None) -> dict:
     """The matrix with `scheme` for every scene (its stiff keys override that preset's); with
     the paper's scheme, each failing scene is run again with density diffusion added. only:
-    these scenes, in this order."""
+    these scenes, in this order; sets: dotted case overrides for every scene (`--set`)."""
     out.mkdir(parents=True, exist_ok=True)
     scenes = matrix(quick)
     if only:
@@ -154,8 +156,10 @@ def stability(out: Path, quick: bool = False, density_diffusion: float = 0.1,
             raise ValueError(f"--only: unknown scene {unknown[0]!r}; allowed: "
                              f"{', '.join(by_name)}")
         scenes = [by_name[n] for n in only]
-    for _, _, data in scenes:
+    for name, _, data in scenes:
         data["sph"] = {"scheme": scheme, **data["sph"]}
+        if sets:
+            apply_overrides(data, sets, f"stability:{name}")
     rows = []
 
     def record(row):  # the matrix so far is on disk after every scene
@@ -183,11 +187,13 @@ def stability(out: Path, quick: bool = False, density_diffusion: float = 0.1,
               r["n_retired"], r["energy_drift"], r["verdict"], r["wall_time_s"]] for r in rows]
     echo(text_table(HEADER, table))
     figures(rows, out)
-    write_json(out / "stability.json", {"quick": quick, "scheme": scheme, "complete": True,
+    write_json(out / "stability.json", {"quick": quick, "scheme": scheme, "set": sets or {},
+                                        "complete": True,
                                         "scenes": [
         {k: v for k, v in r.items() if k != "energy"} for r in rows]})
     write_text(out / "stability.md", "\n".join([
-        f"# Stability matrix, scheme {scheme}" + (" (quick)" if quick else ""), "",
+        f"# Stability matrix, scheme {scheme}" + (" (quick)" if quick else "")
+        + "".join(f", {k} = {v}" for k, v in (sets or {}).items()), "",
         markdown_table(HEADER, table), "",
         "energy drift: (E(end) - E(0) - paddle work) / largest energy moved, E = kinetic + "
         "potential + elastic + wall-spring energy of the fluid (negative: dissipated).", "",
