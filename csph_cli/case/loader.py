@@ -188,8 +188,9 @@ def case_from_dict(data: dict, source: str = "<case>") -> Case:
         raise CaseError(_format(errors[0], source) + more) from None
 
 
-def _apply_overrides(data: dict, overrides: dict, source: str) -> None:
-    """Set dotted keys (e.g. 'fluid.spacing', 'gauges.points.0.x') in the raw case dict."""
+def apply_overrides(data: dict, overrides: dict, source: str) -> None:
+    """Set dotted keys (e.g. 'fluid.spacing', 'gauges.points.0.x') in the raw case dict (a file's,
+    or one built in code); an unknown key is one CaseError line."""
     for dotted, value in overrides.items():
         parts = [int(p) if p.isdigit() else p for p in str(dotted).split(".")]
         try:
@@ -213,12 +214,6 @@ def _apply_overrides(data: dict, overrides: dict, source: str) -> None:
                 node[part] = value
             else:
                 node = node[part]
-
-
-def apply_overrides(data: dict, overrides: dict, source: str) -> None:
-    """`--set` overrides into a raw case dict built in code (one CaseError line if a key is
-    unknown), as `load_case` does for a file."""
-    _apply_overrides(data, overrides, source)
 
 
 def load_case(path: str | Path, overrides: dict | None = None) -> Case:
@@ -245,7 +240,7 @@ def load_case(path: str | Path, overrides: dict | None = None) -> Case:
         case_from_dict(data, source)  # raises the "top level must be a mapping" error
     if overrides:
         data = copy.deepcopy(data)
-        _apply_overrides(data, overrides, source)
+        apply_overrides(data, overrides, source)
     return case_from_dict(data, source)
 
 

@@ -31,7 +31,7 @@ evanescent near field is not subtracted.
 import math
 
 from .jit import serial
-from .paddle import paddle_excursion
+from .paddle import excursion_now, paddle_excursion
 from .params import (
     ABS_COS,
     ABS_DELAY,
@@ -66,8 +66,7 @@ def surface_before_paddle(S, prm, cstart, t):
     paddle's still-water point at time t, scanned up from ABS_ZLO (mid-depth); NaN if none is
     wet."""
     d = -1.0 if prm[PAD_DIR] < 0.0 else 1.0
-    ex = paddle_excursion(t, prm[PAD_AMP], prm[PAD_OMEGA], prm[PAD_RAMP])[0]
-    x_swl = prm[PAD_X] + d * (ex + prm[PAD_CX] + prm[PAD_CU] * (t - prm[PAD_CT]))
+    x_swl = prm[PAD_X] + d * excursion_now(prm, t)[0]
     h = prm[H]
     total, wet = 0.0, 0
     for j in range(3):

@@ -12,7 +12,7 @@ from ..model import params as pm
 from ..model.averaging import accumulate_velocity
 from ..model.energy import energies
 from ..model.model import Model
-from ..model.paddle import excursion_now, flap_angle
+from ..model.paddle import excursion_now, flap_angle, paddle_excursion
 from ..model.state import FLUID, ID, KIND, PADDLE, RETIRED, ZR, U, W, X, Z
 from ..output import FrameWriter, GaugeWriter
 from ..output.atomic import atomic_path
@@ -335,7 +335,8 @@ class PaddleTrack:
 
     def __call__(self, sim) -> None:
         m = self.model
-        target = excursion_now(m.prm, m.t)[0] - m.paddle_correction
+        target = paddle_excursion(m.t, m.prm[pm.PAD_AMP], m.prm[pm.PAD_OMEGA],
+                                  m.prm[pm.PAD_RAMP])[0]
         self.rows.append((m.t, target, m.paddle_correction))
 
     def state(self):

@@ -71,7 +71,8 @@ def measure(runs: dict[str, Path]) -> dict:
     rp_rigid, _ = re_reflection(rigid)
     loss = float(np.median(rp_rigid))
     hi = 2 * np.abs(wall["incident"][sel_w])
-    paddle = read_summary(runs["wall"]).get("absorption", {})
+    wall_summary = read_summary(runs["wall"])
+    paddle = wall_summary.get("absorption", {})
     return {
         "zone_reflection": zone_kr, "incident_alone_H": 2 * abs(a0),
         "re_reflection_at_row": {"median": float(np.median(rp_wall)),
@@ -82,7 +83,7 @@ def measure(runs: dict[str, Path]) -> dict:
                        "spread": float((hi.max() - hi.min()) / hi.mean())},
         "rigid_incident_H": (2 * np.abs(rigid["incident"][rigid["start"] >= STEADY_FROM])
                              ).tolist(),
-        "drift": paddle, "periods": int(round(read_summary(runs["wall"])["t_end"] / PERIOD)),
+        "drift": paddle, "periods": int(round(wall_summary["t_end"] / PERIOD)),
         "series": {"start": wall["start"].tolist(), "incident_H": (2 * np.abs(wall["incident"])
                                                                   ).tolist(),
                    "rigid_start": rigid["start"].tolist(),

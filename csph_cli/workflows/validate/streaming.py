@@ -63,10 +63,8 @@ def standing_amplitude(run_dir: Path, t_lo: float, t_hi: float, k: float) -> dic
     with xr.open_dataset(run_dir / "gauges.nc") as ds:
         t = ds["time"].values
         names = sorted(n for n in ds.data_vars if n.startswith("eta_r"))
-        xs = np.array([float(ds[n].attrs.get("gauge_x", np.nan)) for n in names])
+        xs = np.array([float(ds[n].attrs["gauge_x"]) for n in names])
         eta = np.column_stack([ds[n].values for n in names])
-    if not np.all(np.isfinite(xs)):
-        xs = GAUGE_X[:len(names)]
     win = (t >= t_lo) & (t <= t_hi)
     _, amp, _ = harmonic_fit(t[win], eta[win], 2 * math.pi / PERIOD)
     env = envelope_reflection(amp, WALL - xs, k)
