@@ -229,7 +229,7 @@ def _validation_sph(scheme: str, name: str, sets: list[str] | None) -> dict:
 
 def _run_validation(name: str, out: Path, spacing: float | None, sweep_dx: list | None,
                     end: float | None, sph: dict | None, scheme_given: bool = False,
-                    runs: list[Path] | None = None) -> Path:
+                    runs: list[Path] | None = None, rows: list[str] | None = None) -> Path:
     """Dispatch to the validation; returns its report."""
     progress = sys.stderr.isatty()
     if name == "still_tank":
@@ -244,7 +244,7 @@ def _run_validation(name: str, out: Path, spacing: float | None, sweep_dx: list 
     elif name == "ablation":  # its rows set their own schemes (workflows/validate/ablation.py)
         from .workflows.validate.ablation import run_ablation
 
-        run_ablation(out, spacing=spacing, echo=typer.echo)
+        run_ablation(out, spacing=spacing, rows=rows, echo=typer.echo)
         return out / "ablation.md"
     elif name == "streaming":  # both schemes unless --scheme is given
         from .workflows.validate.streaming import run_streaming
@@ -274,6 +274,22 @@ def _run_validation(name: str, out: Path, spacing: float | None, sweep_dx: list 
     return out / "report.md"
 
 
+def _ablation_rows(name: str, rows: str | None) -> list[str] | None:
+    """--rows as a list of known ablation rows (one line and exit 2 otherwise)."""
+    if rows is None:
+        return None
+    if name != "ablation":
+        _fail(f"--rows: only for the ablation validation, not {name}")
+    from .workflows.validate.ablation import ROWS
+
+    names = [r.strip() for r in rows.split(",") if r.strip()]
+    unknown = [r for r in names if r not in ROWS]
+    if unknown or not names:
+        what = f"unknown row(s) {', '.join(unknown)}" if unknown else "no row named"
+        _fail(f"--rows: {rows!r}: {what}; allowed: {', '.join(ROWS)}")
+    return names
+
+
 @app.command()
 def validate(name: str = typer.Argument(..., help=" | ".join(VALIDATIONS)),
              spacing: float = typer.Option(None, "--spacing", help="particle spacing dx"),
@@ -292,7 +308,10 @@ def validate(name: str = typer.Argument(..., help=" | ".join(VALIDATIONS)),
              sets: list[str] = typer.Option(None, "--set",
                                             help="an sph key for every run, KEY=VALUE read "
                                             "as YAML (e.g. --set sph.viscosity=laminar); "
-                                            "repeatable")):
+                                            "repeatable"),
+             rows: str = typer.Option(None, "--rows",
+                                      help="ablation: only these rows, e.g. dynamic,symplectic "
+                                      "(default all)")):
     """Run a validation against published references; writes report.md and validation.json."""
     if name not in VALIDATIONS:
         _fail(f"validate: unknown validation {name!r}; allowed: {', '.join(VALIDATIONS)}")
@@ -306,6 +325,7 @@ def validate(name: str = typer.Argument(..., help=" | ".join(VALIDATIONS)),
         if name == "streaming" and not (r / "streaming.nc").exists():
             _fail(f"--from {r}: no streaming.nc there (a finished run with "
                   "analysis.steady_streaming); allowed: run folders of the vertical-wall case")
+    row_names = _ablation_rows(name, rows)
     _threads(threads)
     out = out or Path("runs") / "validate" / name
     sweep_dx = None
@@ -322,7 +342,8 @@ def validate(name: str = typer.Argument(..., help=" | ".join(VALIDATIONS)),
     if end is not None and end <= 0:
         _fail(f"--end: {end:g}; allowed: > 0")
     try:
-        report = _run_validation(name, out, spacing, sweep_dx, end, sph, scheme_given, runs)
+        report = _run_validation(name, out, spacing, sweep_dx, end, sph, scheme_given, runs,
+                                 row_names)
     except CaseError as exc:  # e.g. a --scheme the case schema does not know (yet)
         _fail(str(exc))
     except KeyboardInterrupt:  # a signal in a run (or between them): nothing measured

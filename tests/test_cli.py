@@ -177,6 +177,9 @@ def test_validate_from_is_checked_before_anything_runs(tmp_path):
     (["validate", "still_tank", "--set", "fluid.spacing=0.1"], "sph.* keys"),
     (["validate", "still_tank", "--set", "sph.scheme=modern"], "use --scheme"),
     (["validate", "ablation", "--set", "sph.viscosity=laminar"], "not for the ablation"),
+    (["validate", "ablation", "--rows", "paper,bogus"], "unknown row(s) bogus"),
+    (["validate", "ablation", "--rows", ","], "no row named"),
+    (["validate", "zhang2001", "--rows", "paper"], "only for the ablation"),
     (["validate", "dambreak", "--set", "sph.viscosity=inviscid"], "allowed"),
     (["validate", "dambreak", "--set", "sph.colour=red"], "unknown key"),
 ])

@@ -3,6 +3,7 @@ particles, the experiments' data files, and one coarse, short run of each."""
 
 import json
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -173,9 +174,15 @@ def test_validate_rejects_an_unknown_scheme_in_one_line():
 
 def test_ablation_rows_and_a_stopped_row_print_dashes():
     from csph_cli.workflows.validate.ablation import ROWS, row_of
+    from csph_cli.workflows.validate.propagation import validation_case
 
-    assert list(ROWS)[0] == "paper" and ROWS["paper"][1] == {}
-    assert ROWS["modern"][1] == {"scheme": "modern"}
+    assert list(ROWS)[0] == "paper" and ROWS["modern"][1] == {"scheme": "modern"}
+    # a case without sph.scheme is modern: every other row builds on the paper's scheme by name
+    resolved = {n: validation_case(None, Path("x"), sph=s).sph for n, (_, s) in ROWS.items()}
+    assert resolved["paper"].is_paper and resolved["paper"].kernel == "cubic"
+    assert resolved["wendland"].kernel == "wendland" and resolved["wendland"].xsph == 0.5
+    assert resolved["dynamic"].boundary == "dynamic" and resolved["dynamic"].shepard_every == 30
+    assert resolved["modern"].scheme == "modern"
     nan = float("nan")
     data = {"metrics": {"H_at_1m_over_target": {"value": nan},
                         "height_loss_per_metre": {"value": nan},
@@ -184,3 +191,25 @@ def test_ablation_rows_and_a_stopped_row_print_dashes():
                     "steps": 5, "wall_time_s": 1.0}}
     row = row_of("pec", data)
     assert row[2:5] == ["-", "-", "-"] and row[6] == 12
+
+
+def test_ablation_resumes_only_a_finished_row_of_the_same_resolved_scheme(tmp_path):
+    import yaml
+
+    from csph_cli.workflows.validate.ablation import ROWS, measured
+    from csph_cli.workflows.validate.propagation import validation_case
+
+    sph = ROWS["dynamic"][1]
+    (tmp_path / "run").mkdir()
+    case = validation_case(None, tmp_path, sph=sph)
+    stored = case.model_dump(mode="json")
+    del stored["sph"]["lj"]["D"]  # a key added since the row ran: read as its default
+    (tmp_path / "run" / "case.yaml").write_text(yaml.safe_dump(stored))
+    data = {"run": {"status": "ok"}, "metrics": {}}
+    (tmp_path / "validation.json").write_text(json.dumps(data))
+    assert measured(tmp_path, None, sph) == data
+    assert measured(tmp_path, None, ROWS["symplectic"][1]) is None  # another scheme
+    assert measured(tmp_path, 0.02, sph) is None  # another spacing
+    data["run"]["status"] = "interrupted"
+    (tmp_path / "validation.json").write_text(json.dumps(data))
+    assert measured(tmp_path, None, sph) is None

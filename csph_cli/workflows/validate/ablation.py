@@ -1,16 +1,21 @@
 """`csph validate ablation`: the propagation test (validate/propagation.py) for a ladder of
 schemes, from the paper's, adding one ingredient at a time, to the DualSPHysics-like set and
-the variants tried on top of it. One folder a row; a row already measured with the same sph
-keys is not run again, so the ladder can be stopped and resumed."""
+the variants tried on top of it. One folder a row; a row already measured to its end with the
+same resolved scheme is not run again, so the ladder can be stopped and resumed."""
 
 import json
 from pathlib import Path
 
+import yaml
+
+from ...case.schema import SPH
 from ...output import write_json, write_text
 from ...output.report import markdown_table, text_table
-from .propagation import run_propagation
+from .propagation import run_propagation, validation_case
 
-WENDLAND = {"kernel": "wendland", "h_factor": 1.7}
+# every row names its base scheme: a case without sph.scheme is `modern` now
+PAPER = {"scheme": "paper"}
+WENDLAND = {**PAPER, "kernel": "wendland", "h_factor": 1.7}
 DYNAMIC = {**WENDLAND, "boundary": "dynamic"}
 SYMPLECTIC = {**DYNAMIC, "integrator": "symplectic", "cfl": 0.2}
 FOURTAKAS = {**SYMPLECTIC, "density_diffusion": {"type": "fourtakas", "delta": 0.1}}
@@ -18,7 +23,7 @@ FOURTAKAS = {**SYMPLECTIC, "density_diffusion": {"type": "fourtakas", "delta": 0
 DUALSPH = {**FOURTAKAS, "xsph": 0.0, "shepard_every": 0}
 
 ROWS = {
-    "paper": ("the paper's scheme", {}),
+    "paper": ("the paper's scheme", PAPER),
     "wendland": ("+ Wendland C2, h = 1.7 dx", WENDLAND),
     "dynamic": ("+ dynamic boundary (4 layers)", DYNAMIC),
     "symplectic": ("+ symplectic, CFL 0.2", SYMPLECTIC),
@@ -54,6 +59,22 @@ def row_of(name: str, data: dict) -> list:
             r["n_fluid"] + r["n_boundary"], r["steps"], f"{r['wall_time_s']:.0f}"]
 
 
+def measured(folder: Path, spacing: float | None, sph: dict) -> dict | None:
+    """The row's validation.json if its run was not interrupted and ran the scheme that its keys
+    resolve to today (a preset that changed since, or a stopped run, is run again)."""
+    done, ran = folder / "validation.json", folder / "run" / "case.yaml"
+    if not (done.exists() and ran.exists()):
+        return None
+    data = json.loads(done.read_text())
+    if data["run"]["status"] == "interrupted":  # an unstable run is a measurement; this is not
+        return None
+    today = validation_case(spacing, folder, sph=sph)
+    then = yaml.safe_load(ran.read_text())
+    same = (then["fluid"]["spacing"] == today.fluid.spacing
+            and SPH.model_validate(then["sph"]) == today.sph)  # keys added since: defaults
+    return data if same else None
+
+
 def run_ablation(out: Path, spacing: float | None = None, rows=None, echo=print) -> list:
     out.mkdir(parents=True, exist_ok=True)
     names = rows or list(ROWS)
@@ -61,10 +82,8 @@ def run_ablation(out: Path, spacing: float | None = None, rows=None, echo=print)
     for name in names:
         label, sph = ROWS[name]
         folder = out / name
-        done = folder / "validation.json"
-        if done.exists() and json.loads((folder / "sph.json").read_text()) == sph:
-            data = json.loads(done.read_text())
-        else:
+        data = measured(folder, spacing, sph)
+        if data is None:
             echo(f"ablation: {name}: {label}")
             folder.mkdir(parents=True, exist_ok=True)
             write_json(folder / "sph.json", sph)
