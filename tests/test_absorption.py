@@ -7,7 +7,13 @@ import pytest
 import xarray as xr
 
 from csph_cli.analysis.theory import wavenumber
-from csph_cli.analysis.wave_separation import by_period, paddle_re_reflection, separate
+from csph_cli.analysis.wave_separation import (
+    by_period,
+    damping_rate,
+    paddle_re_reflection,
+    separate,
+    window_starts,
+)
 from csph_cli.case import CaseError, case_from_dict
 from csph_cli.model import params as pm
 from csph_cli.model.damping import damp_velocity
@@ -113,6 +119,15 @@ def test_separation_recovers_incident_and_reflected_waves():
     rows = by_period(t, field, x, PERIOD, k, 0.0)
     assert len(rows["start"]) == 5
     np.testing.assert_allclose(np.abs(rows["reflected"]), 0.008, rtol=1e-6)
+    assert len(by_period(t, field, x, PERIOD, k, 0.0, periods=3)["start"]) == 3
+    # a decaying pair (2 % of amplitude per m) is found, and split at x = 0 with it
+    decay = 0.02
+    damped = np.real((a_i * np.exp(-(1j * k + decay) * x)[None]
+                      + a_r * np.exp((1j * k + decay) * x)[None]) * np.exp(1j * omega * t)[:, None])
+    starts = window_starts(t, PERIOD, 0.0, 2)
+    assert damping_rate(t, damped, x, PERIOD, k, starts, 2) == pytest.approx(decay, abs=1e-3)
+    got_i, got_r = separate(t, damped, x, omega, k, 0.0, t[-1], damping=decay)
+    assert got_i == pytest.approx(a_i, abs=1e-9) and got_r == pytest.approx(a_r, abs=1e-9)
 
 
 def test_the_damping_zone_ramps_from_nothing_to_its_rate():
@@ -167,9 +182,10 @@ def test_a_damping_zone_reflects_little(tmp_path):
     assert kr.mean() < 0.08, kr
 
 
-def _synthetic_run(folder, a_inc, a_ref, periods):
+def _synthetic_run(folder, a_inc, a_ref, periods, decay=0.0):
     """gauges.nc of the absorption flume's gauge row: per whole period n, an incident wave of
-    complex amplitude a_inc[n] and a reflected one a_ref[n] (linear, exact per window)."""
+    complex amplitude a_inc[n] and a reflected one a_ref[n] at x = 0, each losing amplitude
+    as e^(-decay distance) in the sense it travels (linear, exact per window)."""
     import json
 
     from csph_cli.workflows.validate import absorption as ab
@@ -181,31 +197,53 @@ def _synthetic_run(folder, a_inc, a_ref, periods):
     n = np.minimum((t / ab.PERIOD).astype(int), periods - 1)
     data = {}
     for i, x in enumerate(ab.GAUGE_X):
-        eta = np.real(a_inc[n] * np.exp(1j * (k * x - omega * t))
-                      + a_ref[n] * np.exp(1j * (-k * x - omega * t)))
+        eta = np.real(a_inc[n] * np.exp(1j * (k * x - omega * t) - decay * x)
+                      + a_ref[n] * np.exp(1j * (-k * x - omega * t) + decay * x))
         data[f"e{i:02d}"] = ("time", eta)
     xr.Dataset(data, coords={"time": t}).to_netcdf(folder / "gauges.nc")
     (folder / "summary.json").write_text(json.dumps({"t_end": float(t[-1]), "absorption": {}}))
 
 
 def test_absorption_measure_recovers_the_paddle_reflection_and_its_floor(tmp_path):
-    """Synthetic runs: a paddle that sends back 5 % of what reaches it over a flume that keeps
-    70 % on the way is measured as 0.05, and the zone run's 2 % scatter sets the floor."""
+    """Synthetic runs in a flume that loses 3 % of a wave's amplitude per metre: a paddle that
+    sends back 5 % of what reaches it is measured as 0.05 at the paddle, a rigid one that
+    sends back 85 % as 0.85, the flume's decay is found, and the zone run's 2 % scatter (from
+    period to period, averaged over a three-period window) sets a floor below 0.025."""
     from csph_cli.workflows.validate import absorption as ab
 
     rng = np.random.default_rng(3)
-    a0, periods = 0.018, 40
+    a0, periods, decay = 0.018, 40, 0.03
     phases = np.exp(1j * rng.uniform(0, 2 * np.pi, periods))
     zone_inc = a0 * (1 + 0.02 * phases)
     a_ref = 0.8 * a0 * np.exp(1j * 0.7) * np.ones(periods)
-    _synthetic_run(tmp_path / "zone", zone_inc, 0.02 * a0 * np.ones(periods), periods)
-    _synthetic_run(tmp_path / "wall", a0 + 0.7 * 0.05 * a_ref, a_ref, periods)
-    _synthetic_run(tmp_path / "rigid", a0 + 0.7 * a_ref, a_ref, periods)
+    _synthetic_run(tmp_path / "zone", zone_inc, 0.02 * a0 * np.ones(periods), periods, decay)
+    _synthetic_run(tmp_path / "wall", a0 + 0.05 * a_ref, a_ref, periods, decay)
+    _synthetic_run(tmp_path / "rigid", a0 + 0.85 * a_ref, a_ref, periods, decay)
     m = ab.measure({k: tmp_path / k for k in ("zone", "wall", "rigid")})
-    assert m["rigid_at_row"] == pytest.approx(0.7, rel=0.02)
-    assert m["paddle_reflection"] == pytest.approx(0.05, rel=0.1)  # a0 from the zone's mean
-    assert m["floor_at_row"] == pytest.approx(0.02 / 0.8, rel=0.1)
-    assert m["zone_reflection"] == pytest.approx(0.02, rel=0.05)
+    assert m["flume_decay_per_m"] == pytest.approx(decay, abs=1.5e-3)
+    assert m["rigid_at_paddle"] == pytest.approx(0.85, rel=0.02)
+    assert m["paddle_reflection"] == pytest.approx(0.05, rel=0.15)  # a0 from the zone's mean
+    assert 0.002 < m["floor"] < 0.02 / 0.8
+    assert m["zone_reflection"] == pytest.approx(0.02, rel=0.1)
+
+
+def test_a_three_period_window_keeps_a_slow_mode_out_of_the_split():
+    """A long-wave mode at 0.64 omega (the 6 m flume's 3.76 s mode) with a quarter of the
+    wave's amplitude: a one-period harmonic fit takes it partly for the wave, a three-period
+    one hardly (the reason the absorption validation uses three)."""
+    omega, k = 2 * math.pi / PERIOD, wavenumber(PERIOD, DEPTH)
+    t = np.arange(0, 12 * PERIOD, 0.02)
+    x = np.linspace(0.5, 5.5, 21)
+    a_i, a_r = 0.02, 0.006 * np.exp(1.0j)
+    wave = np.real((a_i * np.exp(-1j * k * x)[None] + a_r * np.exp(1j * k * x)[None])
+                   * np.exp(1j * omega * t)[:, None])
+    k_slow = wavenumber(PERIOD / 0.64, DEPTH)
+    slow = 0.005 * np.cos(k_slow * (x[None] - 6.0)) * np.cos(0.64 * omega * t + 0.4)[:, None]
+    errors = {}
+    for n in (1, 3):
+        rows = by_period(t, wave + slow, x, PERIOD, k, 0.0, periods=n)
+        errors[n] = np.median(np.abs(rows["reflected"] - a_r)) / abs(a_r)
+    assert errors[3] < 0.5 * errors[1], errors
 
 
 def test_absorption_flumes_take_sph_keys_over_the_modern_preset():

@@ -196,6 +196,7 @@ def test_ablation_rows_and_a_stopped_row_print_dashes():
 def test_ablation_resumes_only_a_finished_row_of_the_same_resolved_scheme(tmp_path):
     import yaml
 
+    from csph_cli.scene import build_scene
     from csph_cli.workflows.validate.ablation import ROWS, measured
     from csph_cli.workflows.validate.propagation import validation_case
 
@@ -205,9 +206,15 @@ def test_ablation_resumes_only_a_finished_row_of_the_same_resolved_scheme(tmp_pa
     stored = case.model_dump(mode="json")
     del stored["sph"]["lj"]["D"]  # a key added since the row ran: read as its default
     (tmp_path / "run" / "case.yaml").write_text(yaml.safe_dump(stored))
-    data = {"run": {"status": "ok"}, "metrics": {}}
+    scene = build_scene(case)
+    data = {"run": {"status": "ok", "n_fluid": int(scene.fluid_x.size),
+                    "n_boundary": scene.n_boundary}, "metrics": {}}
     (tmp_path / "validation.json").write_text(json.dumps(data))
     assert measured(tmp_path, None, sph) == data
+    data["run"]["n_boundary"] -= 2  # laid by an earlier layout code
+    (tmp_path / "validation.json").write_text(json.dumps(data))
+    assert measured(tmp_path, None, sph) is None
+    data["run"]["n_boundary"] += 2
     assert measured(tmp_path, None, ROWS["symplectic"][1]) is None  # another scheme
     assert measured(tmp_path, 0.02, sph) is None  # another spacing
     data["run"]["status"] = "interrupted"

@@ -1,7 +1,7 @@
 """`csph validate ablation`: the propagation test (validate/propagation.py) for a ladder of
 schemes, from the paper's, adding one ingredient at a time, to the DualSPHysics-like set and
-the variants tried on top of it. One folder a row; a row already measured to its end with the
-same resolved scheme is not run again, so the ladder can be stopped and resumed."""
+the variants tried on top of it. One folder a row; a row already measured (not interrupted) with the
+same resolved scheme and particles is not run again, so the ladder can be stopped and resumed."""
 
 import json
 from pathlib import Path
@@ -11,6 +11,7 @@ import yaml
 from ...case.schema import SPH
 from ...output import write_json, write_text
 from ...output.report import markdown_table, text_table
+from ...scene import build_scene
 from .propagation import run_propagation, validation_case
 
 # every row names its base scheme: a case without sph.scheme is `modern` now
@@ -61,7 +62,8 @@ def row_of(name: str, data: dict) -> list:
 
 def measured(folder: Path, spacing: float | None, sph: dict) -> dict | None:
     """The row's validation.json if its run was not interrupted and ran the scheme that its keys
-    resolve to today (a preset that changed since, or a stopped run, is run again)."""
+    resolve to today on the particles today's scene lays (a preset or a layout that changed
+    since, or a stopped run, is run again)."""
     done, ran = folder / "validation.json", folder / "run" / "case.yaml"
     if not (done.exists() and ran.exists()):
         return None
@@ -72,7 +74,12 @@ def measured(folder: Path, spacing: float | None, sph: dict) -> dict | None:
     then = yaml.safe_load(ran.read_text())
     same = (then["fluid"]["spacing"] == today.fluid.spacing
             and SPH.model_validate(then["sph"]) == today.sph)  # keys added since: defaults
-    return data if same else None
+    if not same:
+        return None
+    # and the particles today's scene code lays (a fix to the layout since changes the run)
+    scene = build_scene(today)
+    laid = scene.fluid_x.size + scene.n_boundary
+    return data if laid == data["run"]["n_fluid"] + data["run"]["n_boundary"] else None
 
 
 def run_ablation(out: Path, spacing: float | None = None, rows=None, echo=print) -> list:

@@ -6,14 +6,17 @@ surface gauges every 0.25 m from 0.5 to 5.5 m):
 - `wall`: a vertical wall at 6 m, the paddle absorbing, 40 periods;
 - `rigid`: the same with the paddle not absorbing (its re-reflections make the wave beat);
 - `zone`: no wall, a damping zone from 6 to 10 m: the paddle's incident wave alone, A_I0.
-Period by period, the gauge row is split into incident and reflected waves (Mansard & Funke,
-analysis/wave_separation.py). The paddle's re-reflection is |A_I - A_I0| / |A_R| (A_I0 the zone
-run's steady incident wave), measured at the row: the re-reflected wave has crossed the flume
-twice more than the one it answers, so the rigid paddle's value (which should be 1) gives the
-flume's loss on that path, and the ratio of the two is the paddle's reflection coefficient.
-Its floor: the zone run's incident wave scatters from period to period by itself (particle
-noise, nothing to answer); that scatter over the wall run's reflected wave is what the metric
-reads for a paddle that reflects nothing.
+Window by window (three periods each, one period apart), the gauge row is split into incident
+and reflected waves (Mansard & Funke, analysis/wave_separation.py), each carried to the
+paddle (x = 0) with the flume's own amplitude decay, fitted to the zone run. The paddle's
+re-reflection is |A_I - A_I0| / |A_R| there: what it sends back of the wave that reaches it.
+Three periods, not one: the closed 6 m flume holds a long-wave mode of 3.76 s (0.64 omega) that
+a one-period fit takes partly for the wave (a fit with a term at that frequency agrees with the
+plain one over three periods, not over one: measured, docs/validation.md). The rigid paddle's
+value is the contrast (about 1 where its flume is steady; it beats). The floor: the zone run's
+incident wave scatters from window to window by itself (particle noise, nothing to answer);
+that scatter over the wall run's reflected wave is what the metric reads for a paddle that
+reflects nothing.
 """
 
 import math
@@ -23,7 +26,7 @@ import numpy as np
 import xarray as xr
 
 from ...analysis import theory
-from ...analysis.wave_separation import by_period
+from ...analysis.wave_separation import by_period, damping_rate, window_starts
 from ...case import case_from_dict
 from ...case.presets import overlay
 from ...output import write_json, write_text
@@ -35,6 +38,7 @@ WALL, ZONE_END = 6.0, 10.0
 GAUGE_X = np.round(0.5 + 0.25 * np.arange(21), 2)
 STEADY_FROM = 16.8  # s: after the ramp and a round trip of the wall's reflection (measured)
 PERIODS = {"wall": 40, "rigid": 14, "zone": 16}
+WINDOW = 3  # periods a window (module docstring)
 
 
 def case_data(kind: str, spacing: float = SPACING, sph: dict | None = None) -> dict:
@@ -52,17 +56,23 @@ def case_data(kind: str, spacing: float = SPACING, sph: dict | None = None) -> d
                                                   "x": float(x)} for i, x in enumerate(GAUGE_X)]}}
 
 
-def separated(run_dir: Path) -> dict:
-    k = theory.wavenumber(PERIOD, DEPTH)
+def gauge_row(run_dir: Path) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(t, eta (n_t, n_gauges), x) of a run's surface gauge row."""
     with xr.open_dataset(run_dir / "gauges.nc") as ds:
         t = ds["time"].values
         names = sorted(n for n in ds.data_vars if n.startswith("e"))
         eta = np.column_stack([ds[n].values for n in names])
-    return by_period(t, eta, GAUGE_X[:len(names)], PERIOD, k, 0.0)
+    return t, eta, GAUGE_X[:len(names)]
 
 
 def measure(runs: dict[str, Path]) -> dict:
-    zone, wall, rigid = (separated(runs[k]) for k in ("zone", "wall", "rigid"))
+    k = theory.wavenumber(PERIOD, DEPTH)
+    rows = {kind: gauge_row(runs[kind]) for kind in ("zone", "wall", "rigid")}
+    t_zone = rows["zone"][0]
+    decay = damping_rate(*rows["zone"], PERIOD, k,
+                         window_starts(t_zone, PERIOD, 4 * PERIOD, WINDOW), WINDOW)
+    zone, wall, rigid = (by_period(*rows[kind], PERIOD, k, 0.0, WINDOW, decay)
+                         for kind in ("zone", "wall", "rigid"))
     steady = zone["start"] >= 4 * PERIOD
     a0 = zone["incident"][steady].mean()
     zone_kr = float(np.abs(zone["reflected"][steady]).mean() / abs(a0))
@@ -73,8 +83,7 @@ def measure(runs: dict[str, Path]) -> dict:
 
     rp_wall, sel_w = re_reflection(wall)
     rp_rigid, _ = re_reflection(rigid)
-    loss = float(np.median(rp_rigid))
-    # the metric's floor: the zone run's own incident wave scatters from period to period
+    # the metric's floor: the zone run's own incident wave scatters from window to window
     # (particle noise, no reflection to answer), measured in the wall run's units
     floor = float(np.median(np.abs(zone["incident"][steady] - a0))
                   / np.median(np.abs(wall["reflected"][sel_w])))
@@ -82,13 +91,13 @@ def measure(runs: dict[str, Path]) -> dict:
     wall_summary = read_summary(runs["wall"])
     paddle = wall_summary.get("absorption", {})
     return {
+        "window_periods": WINDOW,
+        "flume_decay_per_m": decay, "height_lost_per_m_percent": 100 * (1 - math.exp(-decay)),
         "zone_reflection": zone_kr, "incident_alone_H": 2 * abs(a0),
-        "re_reflection_at_row": {"median": float(np.median(rp_wall)),
-                                 "max": float(rp_wall.max()), "windows": int(rp_wall.size)},
-        "rigid_at_row": loss,
-        "floor_at_row": floor,
-        "paddle_reflection_floor": floor / loss,
-        "paddle_reflection": float(np.median(rp_wall)) / loss,
+        "paddle_reflection": float(np.median(rp_wall)),
+        "paddle_reflection_windows": {"max": float(rp_wall.max()), "windows": int(rp_wall.size)},
+        "rigid_at_paddle": float(np.median(rp_rigid)),
+        "floor": floor,
         "incident_H": {"min": float(hi.min()), "max": float(hi.max()),
                        "spread": float((hi.max() - hi.min()) / hi.mean())},
         "rigid_incident_H": (2 * np.abs(rigid["incident"][rigid["start"] >= STEADY_FROM])
@@ -121,19 +130,19 @@ def run_absorption(out: Path, spacing: float | None = None, runs: dict | None = 
     ax.plot(s["rigid_start"], s["rigid_incident_H"], "s-", ms=3, label="rigid paddle")
     ax.axhline(m["incident_alone_H"], color="k", ls=":", label="no reflection (damping zone)")
     ax.set_xlabel("window start (s)")
-    ax.set_ylabel("incident H at the gauge row (m)")
+    ax.set_ylabel("incident H at the paddle (m)")
     ax.legend(fontsize=8)
     save(fig, out / "incident.png")
     header = ["quantity", "value"]
-    rows = [["damping zone reflection |A_R| / |A_I|", m["zone_reflection"]],
-            ["re-reflection at the row, median (max)",
-             f"{m['re_reflection_at_row']['median']:.3f} "
-             f"({m['re_reflection_at_row']['max']:.3f})"],
-            ["rigid paddle at the row (the flume's loss on the path)", m["rigid_at_row"]],
-            ["paddle reflection coefficient (ratio of the two)", m["paddle_reflection"]],
-            ["the measurement's floor at the row: the zone run's own period-to-period scatter "
-             "of its incident wave, over the wall run's reflected one (as a paddle "
-             "coefficient)", f"{m['floor_at_row']:.3f} ({m['paddle_reflection_floor']:.3f})"],
+    rows = [["the flume's own decay, fitted to the zone run (1/m; height lost per m)",
+             f"{m['flume_decay_per_m']:.3f}; {m['height_lost_per_m_percent']:.1f} %"],
+            ["damping zone reflection |A_R| / |A_I|", m["zone_reflection"]],
+            ["paddle reflection: re-reflection at the paddle, median (max) of the windows",
+             f"{m['paddle_reflection']:.3f} ({m['paddle_reflection_windows']['max']:.3f})"],
+            ["the same for the rigid paddle (about 1 where its flume is steady; it beats)",
+             m["rigid_at_paddle"]],
+            ["the measurement's floor: the zone run's own window-to-window scatter of its "
+             "incident wave, over the wall run's reflected one", m["floor"]],
             ["incident H over the steady windows, min-max (m)",
              f"{m['incident_H']['min']:.4f}-{m['incident_H']['max']:.4f}"],
             ["incident H without reflection (m)", m["incident_alone_H"]],
@@ -146,7 +155,8 @@ def run_absorption(out: Path, spacing: float | None = None, runs: dict | None = 
     write_text(out / "report.md", "\n".join([
         "# Validation: active absorption at the paddle, and the damping zone", "",
         __doc__.split("\n\n", 1)[1].strip(), "", markdown_table(header, rows), "",
-        f"Windows from {STEADY_FROM} s; {m['periods']} periods in the absorbing run.", "",
+        f"Windows of {WINDOW} periods from {STEADY_FROM} s; {m['periods']} periods in the "
+        "absorbing run.", "",
         "![incident wave](incident.png)", ""]))
     echo(text_table(header, rows))
     return data
