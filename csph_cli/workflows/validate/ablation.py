@@ -39,6 +39,11 @@ ROWS = {
     "antuono": ("dualsph, Antuono delta-SPH 0.1",
                 {**DUALSPH, "density_diffusion": {"type": "antuono", "delta": 0.1}}),
     "modern": ("the `modern` preset", {"scheme": "modern"}),
+    # the rungs say XSPH and the Shepard filter lower the loss beside the artificial viscosity
+    # (fourtakas against dualsph): do they beside the preset's laminar one?
+    "modern_xsph": ("modern, + XSPH 0.5", {"scheme": "modern", "xsph": 0.5}),
+    "modern_xsph_shepard": ("modern, + XSPH 0.5, + Shepard every 30",
+                            {"scheme": "modern", "xsph": 0.5, "shepard_every": 30}),
 }
 HEADER = ["row", "scheme", "H(1 m) / target", "loss per m", "phase speed error", "status",
           "particles", "steps", "wall s"]
