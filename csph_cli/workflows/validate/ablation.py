@@ -44,6 +44,7 @@ ROWS = {
     "modern_xsph": ("modern, + XSPH 0.5", {"scheme": "modern", "xsph": 0.5}),
     "modern_xsph_shepard": ("modern, + XSPH 0.5, + Shepard every 30",
                             {"scheme": "modern", "xsph": 0.5, "shepard_every": 30}),
+    "modern_shepard": ("modern, + Shepard every 30", {"scheme": "modern", "shepard_every": 30}),
 }
 HEADER = ["row", "scheme", "H(1 m) / target", "loss per m", "phase speed error", "status",
           "particles", "steps", "wall s"]
