@@ -45,6 +45,8 @@ ROWS = {
     "modern_xsph_shepard": ("modern, + XSPH 0.5, + Shepard every 30",
                             {"scheme": "modern", "xsph": 0.5, "shepard_every": 30}),
     "modern_shepard": ("modern, + Shepard every 30", {"scheme": "modern", "shepard_every": 30}),
+    # mDBC raised H at 1 m the most beside the artificial viscosity (mdbc against dualsph)
+    "modern_mdbc": ("modern, mDBC boundary", {"scheme": "modern", "boundary": "mdbc"}),
 }
 HEADER = ["row", "scheme", "H(1 m) / target", "loss per m", "phase speed error", "status",
           "particles", "steps", "wall s"]
