@@ -66,10 +66,3 @@ def paddle_re_reflection(incident, reflected, incident_alone) -> np.ndarray:
     A_I0 being the incident wave of the same paddle in a flume that reflects nothing (same
     windows). Exact for linear waves in a steady state and in the first round trip alike."""
     return np.abs(np.asarray(incident) - np.asarray(incident_alone)) / np.abs(reflected)
-
-
-def envelope_spread(heights: np.ndarray) -> float:
-    """(max - min) / mean of a series of per-period wave heights: 0 for a settled envelope."""
-    h = np.asarray(heights, dtype=float)
-    h = h[np.isfinite(h)]
-    return float((h.max() - h.min()) / h.mean()) if h.size else math.nan

@@ -26,7 +26,12 @@ import numpy as np
 import xarray as xr
 
 from ...analysis import theory
-from ...analysis.wave_separation import by_period, damping_rate, window_starts
+from ...analysis.wave_separation import (
+    by_period,
+    damping_rate,
+    paddle_re_reflection,
+    window_starts,
+)
 from ...case import case_from_dict
 from ...case.presets import overlay
 from ...output import write_json, write_text
@@ -79,7 +84,7 @@ def measure(runs: dict[str, Path]) -> dict:
 
     def re_reflection(r):
         sel = r["start"] >= STEADY_FROM
-        return np.abs(r["incident"][sel] - a0) / np.abs(r["reflected"][sel]), sel
+        return paddle_re_reflection(r["incident"][sel], r["reflected"][sel], a0), sel
 
     rp_wall, sel_w = re_reflection(wall)
     rp_rigid, _ = re_reflection(rigid)
