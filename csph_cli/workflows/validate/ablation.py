@@ -101,7 +101,6 @@ def run_ablation(out: Path, spacing: float | None = None, rows=None, echo=print)
         if data is None:
             echo(f"ablation: {name}: {label}")
             folder.mkdir(parents=True, exist_ok=True)
-            write_json(folder / "sph.json", sph)
             data = run_propagation(folder, spacing=spacing, sph=sph, echo=lambda *_: None)
         table.append(row_of(name, data))
         echo(text_table(HEADER, table))
