@@ -233,6 +233,23 @@ def test_mdbc_extrapolates_a_linear_field_exactly():
     assert np.allclose(S[st.P, ok], b * (field(S[st.X, ok], S[st.Z, ok]) / 1000.0 - 1), atol=1e-4)
 
 
+def test_mdbc_does_not_amplify_noise_under_a_thin_film():
+    """Over a film 2.5 particles thick the ghost nodes' corrected systems are ill-conditioned:
+    extrapolating their gradient turned 0.1 % noise in the water into 5 % in the wall (50x,
+    which at a dam break's impact stalled the time step and sent particles through the wall).
+    With the condition-number fallback no wall particle strays beyond 10x the noise (3.7x)."""
+    _, m = tank(boundary="mdbc", gamma=1.0, spacing=0.02, depth=0.4)
+    S = m.S
+    fl = S[st.KIND] == st.FLUID
+    film = fl & (S[st.Z] < 2.5 * 0.02)
+    S[st.KIND, fl & ~film] = st.RETIRED
+    noise = 1e-3
+    S[st.RHO, film] = 1000.0 * (1 + noise * np.random.default_rng(1).standard_normal(film.sum()))
+    mdbc_density(S, m.n, m.prm, m.cstart)
+    wall = S[st.KIND] == st.FIXED
+    assert np.abs(S[st.RHO, wall] / 1000.0 - 1).max() < 10 * noise
+
+
 # --------------------------------------------------------------------------- layers
 def test_dynamic_boundary_layers_fill_the_support_with_normals_into_the_fluid():
     case, m = tank()

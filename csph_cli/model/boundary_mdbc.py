@@ -1,6 +1,12 @@
 """Modified dynamic boundary (mDBC, English et al. 2021): a boundary particle's density is the
 fluid's density interpolated, first-order consistently, at a ghost node mirrored into the fluid
-along the wall normal, then extrapolated back to the particle along that normal."""
+along the wall normal, then extrapolated back to the particle along that normal.
+
+The gradient is trusted only where the ghost's neighbours fix it: a ghost under a thin film or
+at a jet's edge has a nearly singular system, whose solution turns the water's noise into wild
+wall densities (50x the noise over a 2.5-particle film; at a dam break's impact a stalled time
+step and particles through the wall). There the Shepard average stands in, as DualSPHysics'
+newer mDBC also does on a condition number."""
 
 import math
 
@@ -11,13 +17,15 @@ from .params import CELL_REACH, KERNEL, RHO_REF, SIGMA_K, H
 from .state import FIXED, FLUID, KIND, MASS, NX, NZ, PADDLE, RHO, WD, X, Z
 
 DET_MIN = 1e-3  # below it the corrected system is ill-posed (too few fluid neighbours)
+COND_MAX = 50.0  # above it (length-free infinity-norm condition number) the gradient is not trusted
 
 
 @parallel
 def mdbc_density(S, n, prm, cstart):
     """rho_a = rho_g + (r_a - r_g) . grad rho_g with r_g = r_a + 2 d_a n_a, where [rho_g,
     grad rho_g] solves the 3x3 corrected-SPH system of the fluid around r_g (Liu & Liu 2006);
-    with too few neighbours a Shepard average, with none rho0. Reads fluid rows, writes only
+    with too few neighbours or a condition number above COND_MAX (the system made length-free:
+    unknowns rho, h grad rho) a Shepard average, with none rho0. Reads fluid rows, writes only
     boundary rows, so the parallel loop has no races."""
     h, sigma, code = prm[H], prm[SIGMA_K], int(prm[KERNEL])
     reach = int(prm[CELL_REACH])
@@ -64,18 +72,39 @@ def mdbc_density(S, n, prm, cstart):
                 b0 += rho_b * w
                 b1 += rho_b * gx
                 b2 += rho_b * gz
-        det = (a00 * (a11 * a22 - a12 * a21) - a01 * (a10 * a22 - a12 * a20)
-               + a02 * (a10 * a21 - a11 * a20))
-        if abs(det) >= DET_MIN * a00 * a00 * a00 and a00 > 0.0:
-            # Cramer's rule for [rho_g, d rho/dx, d rho/dz]
-            rho_g = (b0 * (a11 * a22 - a12 * a21) - a01 * (b1 * a22 - a12 * b2)
-                     + a02 * (b1 * a21 - a11 * b2)) / det
-            gxr = (a00 * (b1 * a22 - a12 * b2) - b0 * (a10 * a22 - a12 * a20)
-                   + a02 * (a10 * b2 - b1 * a20)) / det
-            gzr = (a00 * (a11 * b2 - b1 * a21) - a01 * (a10 * b2 - b1 * a20)
-                   + b0 * (a10 * a21 - a11 * a20)) / det
-            S[RHO, a] = rho_g - 2.0 * d * (nx * gxr + nz * gzr)
-        elif a00 > 0.0:
-            S[RHO, a] = b0 / a00
-        else:
+        if a00 <= 0.0:
             S[RHO, a] = rho_ref
+            continue
+        # the system in length-free form (unknowns rho, h d rho/dx, h d rho/dz): its
+        # condition number says whether the ghost's neighbours fix a gradient at all
+        c01, c02 = a01 / h, a02 / h
+        c10, c20 = a10 * h, a20 * h
+        m00 = a11 * a22 - a12 * a21
+        m01 = c10 * a22 - a12 * c20
+        m02 = c10 * a21 - a11 * c20
+        det = a00 * m00 - c01 * m01 + c02 * m02
+        if abs(det) < DET_MIN * a00 * a00 * a00:
+            S[RHO, a] = b0 / a00
+            continue
+        # inverse by cofactors (row-major i00 .. i22)
+        i00 = m00 / det
+        i01 = -(c01 * a22 - c02 * a21) / det
+        i02 = (c01 * a12 - c02 * a11) / det
+        i10 = -m01 / det
+        i11 = (a00 * a22 - c02 * c20) / det
+        i12 = -(a00 * a12 - c02 * c10) / det
+        i20 = m02 / det
+        i21 = -(a00 * a21 - c01 * c20) / det
+        i22 = (a00 * a11 - c01 * c10) / det
+        norm_a = max(abs(a00) + abs(c01) + abs(c02), abs(c10) + abs(a11) + abs(a12),
+                     abs(c20) + abs(a21) + abs(a22))
+        norm_i = max(abs(i00) + abs(i01) + abs(i02), abs(i10) + abs(i11) + abs(i12),
+                     abs(i20) + abs(i21) + abs(i22))
+        if norm_a * norm_i > COND_MAX:
+            S[RHO, a] = b0 / a00
+            continue
+        e1, e2 = b1 * h, b2 * h
+        rho_g = i00 * b0 + i01 * e1 + i02 * e2
+        gxr = (i10 * b0 + i11 * e1 + i12 * e2) / h
+        gzr = (i20 * b0 + i21 * e1 + i22 * e2) / h
+        S[RHO, a] = rho_g - 2.0 * d * (nx * gxr + nz * gzr)
