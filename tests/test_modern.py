@@ -19,6 +19,7 @@ from csph_cli.model.diffusion import renormalised_density_gradient
 from csph_cli.model.eos import equation_of_state_all
 from csph_cli.model.kernel import wendland_grad_of_r, wendland_of_r
 from csph_cli.model.rates_modern import compute_rates_modern
+from csph_cli.model.shepard import shepard_filter, shepard_filter_hydrostatic
 from csph_cli.run.assemble import build_model
 from csph_cli.scene import build_scene
 
@@ -248,6 +249,31 @@ def test_mdbc_does_not_amplify_noise_under_a_thin_film():
     mdbc_density(S, m.n, m.prm, m.cstart)
     wall = S[st.KIND] == st.FIXED
     assert np.abs(S[st.RHO, wall] / 1000.0 - 1).max() < 10 * noise
+
+
+def test_hydrostatic_shepard_leaves_a_hydrostatic_column_as_it_is():
+    """Eq. (18) averages one-sided supports at the bed and the surface: in an exactly hydrostatic
+    column it lightens the bed's row by 0.17 kg/m3 and weighs down the surface's by as much each
+    pass (a still tank's bed pressure +4.0 % with the filter every 30 steps). The hydrostatic
+    form leaves the column as it is, to round-off, and still smooths noise."""
+    _, m = tank(spacing=0.02, depth=0.4, shepard_every=30)
+    S, prm = m.S, m.prm
+    fl = S[st.KIND] == st.FLUID
+    rho0, b, gamma, g = prm[pm.RHO_REF], prm[pm.B_TAIT], prm[pm.GAMMA], -prm[pm.GZ]
+    top = S[st.Z, fl].max()
+    S[st.RHO, fl] = rho0 * (1 + rho0 * g * (top - S[st.Z, fl]) / b) ** (1 / gamma)
+    want = S[st.RHO].copy()
+    plain = S.copy()
+    shepard_filter(plain, m.n, prm, m.cstart)
+    bed = fl & (S[st.Z] < 0.03)
+    assert (plain[st.RHO, bed] - want[bed]).mean() < -0.1
+    shepard_filter_hydrostatic(S, m.n, prm, m.cstart)
+    assert np.abs(S[st.RHO, fl] - want[fl]).max() < 1e-9
+    noisy = want.copy()
+    noisy[fl] += np.random.default_rng(2).normal(0.0, 1.0, fl.sum())
+    S[st.RHO] = noisy
+    shepard_filter_hydrostatic(S, m.n, prm, m.cstart)
+    assert np.std(S[st.RHO, fl] - want[fl]) < 0.5 * np.std(noisy[fl] - want[fl])
 
 
 # --------------------------------------------------------------------------- layers

@@ -6,8 +6,8 @@ PAPER = {
     # Yeganeh-Bakhtiary, Houshangi & Kazemi (2010), exactly
     "kernel": "cubic", "h_factor": 1.3, "sound_speed_factor": 12.0, "gamma": 7.0,
     "viscosity": "artificial", "alpha": 0.01, "wall_viscosity": 1.0, "beta": 0.0, "nu": 1.0e-6,
-    "xsph": 0.5,
-    "shepard_every": 30, "boundary": "lennard_jones", "density_diffusion": None,
+    "xsph": 0.5, "shepard_every": 30, "shepard_form": "plain",
+    "boundary": "lennard_jones", "density_diffusion": None,
     "integrator": "predictor_corrector", "shifting": None, "cfl": 0.3,
     "out_of_range": "stop", "density_range": [0.8, 1.2],
 }
@@ -22,6 +22,7 @@ MODERN = {
     # stays stable, at the same cost); numerical casualties retired
     **PAPER,
     "kernel": "wendland", "h_factor": 1.7, "xsph": 0.0, "shepard_every": 0,
+    "shepard_form": "hydrostatic",
     "boundary": "dynamic", "density_diffusion": {"type": "fourtakas", "delta": 0.1},
     "integrator": "pec", "cfl": 0.2, "out_of_range": "retire",
     "density_range": [0.7, 1.3], "viscosity": "laminar",

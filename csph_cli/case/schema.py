@@ -228,6 +228,8 @@ class SPH(_Model):
     nu: NonNeg  # kinematic viscosity of the laminar term (m2/s)
     xsph: Annotated[float, Strict(), Field(ge=0, le=1)]
     shepard_every: Annotated[int, Strict(), Field(ge=0)]  # 0 = off
+    # plain: eq. (18); hydrostatic: on the density less its hydrostatic part (model/shepard.py)
+    shepard_form: Literal["plain", "hydrostatic"]
     boundary: Literal["lennard_jones", "dynamic", "mdbc"]
     boundary_layers: Annotated[int, Strict(), Field(ge=1, le=8)] | None = None  # None: fill 2h
     lj: LennardJones = Field(default_factory=LennardJones)
@@ -294,7 +296,7 @@ class SPH(_Model):
         paper = PRESETS["paper"]
         same = all(getattr(self, k) == paper[k] for k in (
             "kernel", "viscosity", "boundary", "integrator", "shifting", "out_of_range",
-            "wall_viscosity"))
+            "wall_viscosity", "shepard_form"))
         dd = self.density_diffusion
         return same and (dd is None or dd.type == "molteni") and self.boundary_layers == 1
 

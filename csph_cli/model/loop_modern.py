@@ -27,10 +27,11 @@ from .params import (
     PAD_TYPE,
     PADDLE_NONE,
     SHEPARD_EVERY,
+    SHEPARD_HYDRO,
     SHIFT_A,
 )
 from .rates_modern import compute_rates_modern
-from .shepard import shepard_filter
+from .shepard import shepard_filter, shepard_filter_hydrostatic
 from .shifting import apply_shifting
 from .state import N_CARRIED, PWR
 from .step import DT_COLLAPSE, OK, final_step, half_step, paddle_power, save_start, time_step
@@ -96,7 +97,10 @@ def advance_modern(S, S2, prm, cstart, cell_of, cursor, order, t, t_stop, step, 
         S, S2 = S2, S
         swapped = not swapped
         if shepard_every > 0 and step > 0 and step % shepard_every == 0:
-            shepard_filter(S, n, prm, cstart)
+            if prm[SHEPARD_HYDRO] > 0.0:
+                shepard_filter_hydrostatic(S, n, prm, cstart)
+            else:
+                shepard_filter(S, n, prm, cstart)
             finish_densities(S, n, prm)
         if not pec:  # PEC predicts with the rates of the step before
             prepare_rates(S, n, prm, cstart)

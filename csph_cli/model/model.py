@@ -64,6 +64,7 @@ class Physics:
     lj_n2: int
     cfl: float
     shepard_every: int
+    shepard_hydrostatic: bool = False  # the filter on the density less its hydrostatic part
     rho_tol: float = 0.2
     cell_reach: int = 2  # cells of side 2h / reach; 2 measured faster (docs/performance.md)
     density_diffusion: float = 0.0  # delta of the density diffusion; 0 = the paper
@@ -326,6 +327,7 @@ def _option_params(ph: Physics) -> dict:
         "shift_a": ph.shifting, "shift_fs": ph.shifting_surface,
         "rho_lo": ph.density_range[0] * ph.rho_ref, "rho_hi": ph.density_range[1] * ph.rho_ref,
         "wall_visc": ph.wall_viscosity,
+        "shepard_hydro": 1.0 if ph.shepard_hydrostatic else 0.0,
         "out_of_range": pm.OUT_RETIRE if ph.out_of_range == "retire" else pm.OUT_STOP,
     }
 
