@@ -220,3 +220,42 @@ def test_ablation_resumes_only_a_finished_row_of_the_same_resolved_scheme(tmp_pa
     data["run"]["status"] = "interrupted"
     (tmp_path / "validation.json").write_text(json.dumps(data))
     assert measured(tmp_path, None, sph) is None
+    # a modern row with the Shepard filter stored before `shepard_form` existed ran eq. (18),
+    # not today's hydrostatic form: run again
+    shepard = ROWS["modern_shepard"][1]
+    case = validation_case(None, tmp_path, sph=shepard)
+    scene = build_scene(case)
+    data["run"] = {"status": "ok", "n_fluid": int(scene.fluid_x.size),
+                   "n_boundary": scene.n_boundary}
+    (tmp_path / "validation.json").write_text(json.dumps(data))
+    stored = case.model_dump(mode="json")
+    del stored["sph"]["shepard_form"]
+    (tmp_path / "run" / "case.yaml").write_text(yaml.safe_dump(stored))
+    assert measured(tmp_path, None, shepard) is None
+    stored["sph"]["shepard_form"] = "hydrostatic"
+    (tmp_path / "run" / "case.yaml").write_text(yaml.safe_dump(stored))
+    assert measured(tmp_path, None, shepard) == data
+
+
+def test_ablation_report_keeps_the_rows_measured_before(tmp_path):
+    """`--rows` picks what runs; the report lists every row measured in the folder."""
+    import yaml
+
+    from csph_cli.scene import build_scene
+    from csph_cli.workflows.validate.ablation import ROWS, run_ablation
+    from csph_cli.workflows.validate.propagation import validation_case
+
+    metrics = {"H_at_1m_over_target": {"value": 0.9}, "height_loss_per_metre": {"value": 1.0},
+               "phase_speed": {"error_percent": 0.1}}
+    for name in ("dynamic", "symplectic"):
+        folder = tmp_path / name
+        (folder / "run").mkdir(parents=True)
+        case = validation_case(None, folder, sph=ROWS[name][1])
+        (folder / "run" / "case.yaml").write_text(yaml.safe_dump(case.model_dump(mode="json")))
+        scene = build_scene(case)
+        (folder / "validation.json").write_text(json.dumps({"metrics": metrics, "run": {
+            "status": "ok", "n_fluid": int(scene.fluid_x.size), "n_boundary": scene.n_boundary,
+            "steps": 1, "wall_time_s": 1.0}}))
+    table = run_ablation(tmp_path, rows=["symplectic"], echo=lambda *_: None)
+    assert [r[0] for r in table] == ["dynamic", "symplectic"]
+    assert "| dynamic |" in (tmp_path / "ablation.md").read_text()

@@ -8,6 +8,7 @@ from pathlib import Path
 
 import yaml
 
+from ...case.presets import BEFORE_KEYS
 from ...case.schema import SPH
 from ...output import write_json, write_text
 from ...output.report import markdown_table, text_table
@@ -80,8 +81,10 @@ def measured(folder: Path, spacing: float | None, sph: dict) -> dict | None:
         return None
     today = validation_case(spacing, folder, sph=sph)
     then = yaml.safe_load(ran.read_text())
+    # a key added since the row ran: what the code did before it (BEFORE_KEYS), else its default
+    then_sph = {**{k: v for k, v in BEFORE_KEYS.items() if k not in then["sph"]}, **then["sph"]}
     same = (then["fluid"]["spacing"] == today.fluid.spacing
-            and SPH.model_validate(then["sph"]) == today.sph)  # keys added since: defaults
+            and SPH.model_validate(then_sph) == today.sph)
     if not same:
         return None
     # and the particles today's scene code lays (a fix to the layout since changes the run)
@@ -93,7 +96,7 @@ def measured(folder: Path, spacing: float | None, sph: dict) -> dict | None:
 def run_ablation(out: Path, spacing: float | None = None, rows=None, echo=print) -> list:
     out.mkdir(parents=True, exist_ok=True)
     names = rows or list(ROWS)
-    table = []
+    done = {}
     for name in names:
         label, sph = ROWS[name]
         folder = out / name
@@ -102,8 +105,13 @@ def run_ablation(out: Path, spacing: float | None = None, rows=None, echo=print)
             echo(f"ablation: {name}: {label}")
             folder.mkdir(parents=True, exist_ok=True)
             data = run_propagation(folder, spacing=spacing, sph=sph, echo=lambda *_: None)
-        table.append(row_of(name, data))
-        echo(text_table(HEADER, table))
+        done[name] = data
+        echo(text_table(HEADER, [row_of(k, v) for k, v in done.items()]))
+    # the report keeps the rows measured before (--rows picks what runs, not what is reported)
+    for name in ROWS:
+        if name not in done and (data := measured(out / name, spacing, ROWS[name][1])):
+            done[name] = data
+    table = [row_of(name, done[name]) for name in ROWS if name in done]
     write_json(out / "ablation.json", {"spacing": spacing, "rows": {
         r[0]: dict(zip(HEADER, r, strict=True)) for r in table}})
     write_text(out / "ablation.md", markdown_table(HEADER, table))
