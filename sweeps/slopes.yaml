@@ -14,7 +14,9 @@ set:
   # the modern runs of docs/slopes.md used the artificial viscosity (the preset until the
   # laminar one replaced it, docs/fidelity.md); kept, so that this file reproduces them
   # (--set sph.viscosity=laminar runs the study with today's preset; the paper's scheme has
-  # the artificial viscosity anyway)
+  # the artificial viscosity anyway). They also ran at CFL 0.2, the modern preset's until it
+  # became 0.3 (the paper's is 0.3): a key here would set both schemes, so this file runs the
+  # modern scheme at today's 0.3; sweeps/slopes_modern.yaml keeps 0.2
   sph.viscosity: artificial
   geometry.wavemaker.absorption: active
   time.end: 45.79

@@ -16,8 +16,9 @@ set:
   # the modern runs of docs/slopes.md used the artificial viscosity (the preset until the
   # laminar one replaced it, docs/fidelity.md); kept, so that this file reproduces them
   # (--set sph.viscosity=laminar runs the study with today's preset; the paper's scheme has
-  # the artificial viscosity anyway)
+  # the artificial viscosity anyway); and at CFL 0.2, the preset's until it became 0.3
   sph.viscosity: artificial
+  sph.cfl: 0.2
   geometry.wavemaker.absorption: active
   time.end: 45.79
   analysis.steady_streaming: {start: 21.69, periods: 10, cell: 0.02}
