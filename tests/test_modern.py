@@ -276,6 +276,46 @@ def test_hydrostatic_shepard_leaves_a_hydrostatic_column_as_it_is():
     assert np.std(S[st.RHO, fl] - want[fl]) < 0.5 * np.std(noisy[fl] - want[fl])
 
 
+def test_paddle_mdbc_beside_dynamic_walls():
+    """paddle_boundary: mdbc gives the paddle the densities that boundary: mdbc gives it and
+    no continuity rate, and leaves the walls dynamic: their rates those of boundary: dynamic."""
+    def flume(**sph):
+        case = case_from_dict({
+            "name": "p", "fluid": {"spacing": 0.04, "depth": 0.3},
+            "geometry": {"walls": [[[-0.1, 0.0], [3.0, 0.0], [3.0, 0.6]]],
+                         "wavemaker": {"type": "flap", "x": 0.0, "top_z": 0.6, "period": 1.5,
+                                       "height": 0.03}},
+            "time": {"end": 1.0}, "sph": {"scheme": "modern", **sph}})
+        m = build_model(case, build_scene(case))
+        S = m.S
+        fl = S[st.KIND] == st.FLUID
+        S[st.RHO, fl] *= 1 + 1e-3 * np.random.default_rng(4).standard_normal(fl.sum())
+        S[st.U, fl] = 0.01
+        return m
+
+    hybrid, walls, full = (flume(paddle_boundary="mdbc"), flume(boundary="dynamic"),
+                           flume(boundary="mdbc"))
+    for m in (hybrid, walls, full):
+        mdbc_density(m.S, m.n, m.prm, m.cstart)
+        compute_rates_modern(m.S, m.n, m.prm, m.cstart)
+    kind = hybrid.S[st.KIND]
+    pad, fix = kind == st.PADDLE, kind == st.FIXED
+    assert pad.sum() > 10
+    assert np.array_equal(hybrid.S[st.RHO, pad], full.S[st.RHO, pad])
+    assert not np.array_equal(hybrid.S[st.RHO, pad], walls.S[st.RHO, pad])
+    assert np.all(hybrid.S[st.DRHO, pad] == 0.0)
+    assert np.array_equal(hybrid.S[st.RHO, fix], walls.S[st.RHO, fix])
+    assert np.array_equal(hybrid.S[st.DRHO, fix], walls.S[st.DRHO, fix])
+    assert np.any(hybrid.S[st.DRHO, fix] != 0.0)
+
+
+def test_paddle_mdbc_needs_dynamic_walls():
+    from csph_cli.case import CaseError
+
+    with pytest.raises(CaseError, match="paddle_boundary"):
+        tank(boundary="mdbc", paddle_boundary="mdbc")
+
+
 # --------------------------------------------------------------------------- layers
 def test_dynamic_boundary_layers_fill_the_support_with_normals_into_the_fluid():
     case, m = tank()

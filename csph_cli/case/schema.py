@@ -231,6 +231,8 @@ class SPH(_Model):
     # plain: eq. (18); hydrostatic: on the density less its hydrostatic part (model/shepard.py)
     shepard_form: Literal["plain", "hydrostatic"]
     boundary: Literal["lennard_jones", "dynamic", "mdbc"]
+    # the paddle's own boundary model: as the walls', or mDBC beside dynamic walls
+    paddle_boundary: Literal["same", "mdbc"]
     boundary_layers: Annotated[int, Strict(), Field(ge=1, le=8)] | None = None  # None: fill 2h
     lj: LennardJones = Field(default_factory=LennardJones)
     density_diffusion: DensityDiffusion | None
@@ -264,6 +266,10 @@ class SPH(_Model):
         if not 0 < lo < 1 < hi:
             raise _fail("must be [lo, hi] with 0 < lo < 1 < hi (fractions of rho0)",
                         key="density_range", got=[lo, hi])
+        if self.paddle_boundary == "mdbc" and self.boundary != "dynamic":
+            raise _fail("mdbc is for a paddle beside dynamic walls (boundary: dynamic); with "
+                        "boundary: mdbc the paddle has it already", key="paddle_boundary",
+                        got=self.paddle_boundary, allowed="same, or mdbc with boundary: dynamic")
         if self.boundary_layers is None:
             # enough rows to fill the kernel's support 2h behind a wall
             self.boundary_layers = (1 if self.boundary == "lennard_jones"
@@ -296,7 +302,7 @@ class SPH(_Model):
         paper = PRESETS["paper"]
         same = all(getattr(self, k) == paper[k] for k in (
             "kernel", "viscosity", "boundary", "integrator", "shifting", "out_of_range",
-            "wall_viscosity", "shepard_form"))
+            "wall_viscosity", "shepard_form", "paddle_boundary"))
         dd = self.density_diffusion
         return same and (dd is None or dd.type == "molteni") and self.boundary_layers == 1
 

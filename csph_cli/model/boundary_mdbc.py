@@ -13,7 +13,7 @@ import math
 from .cells import cell_coords, row_span
 from .jit import parallel, prange
 from .kernel import kernel_grad_factor, kernel_w
-from .params import CELL_REACH, KERNEL, RHO_REF, SIGMA_K, H
+from .params import BOUNDARY, BOUNDARY_MDBC, CELL_REACH, KERNEL, MDBC_PADDLE, RHO_REF, SIGMA_K, H
 from .state import FIXED, FLUID, KIND, MASS, NX, NZ, PADDLE, RHO, WD, X, Z
 
 DET_MIN = 1e-3  # below it the corrected system is ill-posed (too few fluid neighbours)
@@ -31,9 +31,11 @@ def mdbc_density(S, n, prm, cstart):
     reach = int(prm[CELL_REACH])
     support2 = 4.0 * h * h
     rho_ref = prm[RHO_REF]
+    walls = int(prm[BOUNDARY]) == BOUNDARY_MDBC
+    paddle = walls or prm[MDBC_PADDLE] > 0.0  # or the paddle alone, beside dynamic walls
     for a in prange(n):
         k = S[KIND, a]
-        if k != FIXED and k != PADDLE:
+        if not ((k == FIXED and walls) or (k == PADDLE and paddle)):
             continue
         nx, nz, d = S[NX, a], S[NZ, a], S[WD, a]
         xg = S[X, a] + 2.0 * d * nx

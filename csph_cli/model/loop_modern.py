@@ -24,6 +24,7 @@ from .params import (
     DIFFUSION,
     DIFFUSION_ANTUONO,
     DT_MIN,
+    MDBC_PADDLE,
     PAD_TYPE,
     PADDLE_NONE,
     SHEPARD_EVERY,
@@ -51,7 +52,7 @@ ROWS_PEC = PWR + 1  # through the rates, the dt bound and the paddle power
 @serial
 def prepare_rates(S, n, prm, cstart):
     """What the gather reads besides the state: mDBC densities, the renormalised gradient."""
-    if int(prm[BOUNDARY]) == BOUNDARY_MDBC:
+    if int(prm[BOUNDARY]) == BOUNDARY_MDBC or prm[MDBC_PADDLE] > 0.0:
         mdbc_density(S, n, prm, cstart)
         clamp_boundary_density(S, n, prm)
         equation_of_state_all(S, n, prm)

@@ -65,6 +65,7 @@ class Physics:
     cfl: float
     shepard_every: int
     shepard_hydrostatic: bool = False  # the filter on the density less its hydrostatic part
+    paddle_mdbc: bool = False  # the paddle's density by mDBC beside dynamic walls
     rho_tol: float = 0.2
     cell_reach: int = 2  # cells of side 2h / reach; 2 measured faster (docs/performance.md)
     density_diffusion: float = 0.0  # delta of the density diffusion; 0 = the paper
@@ -328,6 +329,7 @@ def _option_params(ph: Physics) -> dict:
         "rho_lo": ph.density_range[0] * ph.rho_ref, "rho_hi": ph.density_range[1] * ph.rho_ref,
         "wall_visc": ph.wall_viscosity,
         "shepard_hydro": 1.0 if ph.shepard_hydrostatic else 0.0,
+        "mdbc_paddle": 1.0 if ph.paddle_mdbc else 0.0,
         "out_of_range": pm.OUT_RETIRE if ph.out_of_range == "retire" else pm.OUT_STOP,
     }
 

@@ -41,6 +41,7 @@ from .params import (
     LJ_N1,
     LJ_N2,
     LJ_R0,
+    MDBC_PADDLE,
     NU,
     RHO_REF,
     SHIFT_A,
@@ -99,6 +100,7 @@ def compute_rates_modern(S, n, prm, cstart):
     lj = boundary == BOUNDARY_LJ
     dbc = boundary != BOUNDARY_LJ
     mdbc = boundary == BOUNDARY_MDBC
+    paddle_mdbc = prm[MDBC_PADDLE] > 0.0  # the paddle by mDBC beside dynamic walls
     laminar = int(prm[VISCOSITY]) == VISCOSITY_LAMINAR
     nu = prm[NU]
     wall_visc = prm[WALL_VISC]
@@ -118,7 +120,7 @@ def compute_rates_modern(S, n, prm, cstart):
             # a boundary particle: continuity from the fluid around it (dynamic boundary);
             # mDBC sets its density from the ghost node instead (boundary_mdbc.py)
             drho = 0.0
-            if dbc and not mdbc:
+            if dbc and not mdbc and not (paddle_mdbc and kind_a == PADDLE):
                 for jz in range(iz - reach, iz + reach + 1):
                     first, last = row_span(cstart, prm, ix, jz, reach)
                     for b in range(first, last):
