@@ -199,6 +199,8 @@ def test_validate_set_merges_into_the_scheme_key_by_key():
     case = case_from_dict(data, source="test")
     assert case.sph.density_diffusion.type == "fourtakas"
     assert case.sph.density_diffusion.delta == 0.05
+    # mDBC walls take the paddle with them (the preset's paddle-only mDBC gives way, implied)
+    assert case.sph.paddle_boundary == "same"
     assert case.sph.departures == {"boundary": "mdbc",
                                    "density_diffusion": {"type": "fourtakas", "delta": 0.05}}
     assert case.sph.label.startswith("modern, boundary mdbc, density_diffusion")

@@ -293,7 +293,7 @@ def test_paddle_mdbc_beside_dynamic_walls():
         S[st.U, fl] = 0.01
         return m
 
-    hybrid, walls, full = (flume(paddle_boundary="mdbc"), flume(boundary="dynamic"),
+    hybrid, walls, full = (flume(paddle_boundary="mdbc"), flume(paddle_boundary="same"),
                            flume(boundary="mdbc"))
     for m in (hybrid, walls, full):
         mdbc_density(m.S, m.n, m.prm, m.cstart)

@@ -20,10 +20,13 @@ MODERN = {
     # waves keep 96.8 % of their height at 1 m against 94.3 % and lose 0.84 % per m at dx 0.02
     # against 1.15 %, the Zhang standing wave 89 % against 84 %, the whole stability matrix
     # stays stable, at the same cost); numerical casualties retired; CFL 0.3 (as the paper's:
-    # a third fewer steps than 0.2 with the same waves, dam breaks and stability matrix)
+    # a third fewer steps than 0.2 with the same waves, dam breaks and stability matrix); the
+    # paddle by mDBC beside dynamic walls (it makes the height asked of it: 98.4 % at 1 m
+    # against 96.7 %, and absorbs better, while the walls keep the dynamic boundary's hold at
+    # impacts, where full mDBC lets particles through)
     **PAPER,
     "kernel": "wendland", "h_factor": 1.7, "xsph": 0.0, "shepard_every": 0,
-    "shepard_form": "hydrostatic",
+    "shepard_form": "hydrostatic", "paddle_boundary": "mdbc",
     "boundary": "dynamic", "density_diffusion": {"type": "fourtakas", "delta": 0.1},
     "integrator": "pec", "cfl": 0.3, "out_of_range": "retire",
     "density_range": [0.7, 1.3], "viscosity": "laminar",

@@ -251,6 +251,9 @@ class SPH(_Model):
         if not isinstance(scheme, str) or scheme not in PRESETS:
             return data  # the Literal check says what is allowed (a list is not hashable)
         merged = {**overlay(PRESETS[scheme], data), "scheme": scheme}
+        if "paddle_boundary" not in data and merged.get("boundary") != "dynamic":
+            # the preset's mDBC paddle goes with its dynamic walls: other walls, the walls' model
+            merged["paddle_boundary"] = "same"
         dd = merged.get("density_diffusion")
         # the scalar form of earlier versions: delta of Molteni & Colagrossi (2009), 0 = off
         if isinstance(dd, (int, float)) and not isinstance(dd, bool):
@@ -282,6 +285,8 @@ class SPH(_Model):
         its scheme; the reports print it beside the scheme's name)."""
         preset = SPH(scheme=self.scheme).model_dump(mode="json")
         mine = self.model_dump(mode="json")
+        if mine["boundary"] != "dynamic":  # the paddle follows other walls: implied, not chosen
+            preset["paddle_boundary"] = "same"
         return {k: v for k, v in mine.items() if v != preset[k]}
 
     @property
