@@ -42,6 +42,12 @@ def _fail(msg: str, **ctx: object) -> PydanticCustomError:
     return PydanticCustomError("case", msg, ctx)
 
 
+def _preset_paddle(preset_value: str, boundary: object) -> str:
+    """The preset's paddle boundary beside these walls: its mDBC paddle goes with its dynamic
+    walls; beside other walls the paddle takes the walls' model."""
+    return preset_value if boundary == "dynamic" else "same"
+
+
 class _Model(BaseModel):
     # Lax at model level so tuples / model instances from code still work; scalars are strict.
     model_config = ConfigDict(extra="forbid", allow_inf_nan=False)
@@ -251,9 +257,9 @@ class SPH(_Model):
         if not isinstance(scheme, str) or scheme not in PRESETS:
             return data  # the Literal check says what is allowed (a list is not hashable)
         merged = {**overlay(PRESETS[scheme], data), "scheme": scheme}
-        if "paddle_boundary" not in data and merged.get("boundary") != "dynamic":
-            # the preset's mDBC paddle goes with its dynamic walls: other walls, the walls' model
-            merged["paddle_boundary"] = "same"
+        if "paddle_boundary" not in data:
+            merged["paddle_boundary"] = _preset_paddle(merged["paddle_boundary"],
+                                                       merged.get("boundary"))
         dd = merged.get("density_diffusion")
         # the scalar form of earlier versions: delta of Molteni & Colagrossi (2009), 0 = off
         if isinstance(dd, (int, float)) and not isinstance(dd, bool):
@@ -285,8 +291,8 @@ class SPH(_Model):
         its scheme; the reports print it beside the scheme's name)."""
         preset = SPH(scheme=self.scheme).model_dump(mode="json")
         mine = self.model_dump(mode="json")
-        if mine["boundary"] != "dynamic":  # the paddle follows other walls: implied, not chosen
-            preset["paddle_boundary"] = "same"
+        # a paddle that follows other walls is implied by them, not chosen
+        preset["paddle_boundary"] = _preset_paddle(preset["paddle_boundary"], mine["boundary"])
         return {k: v for k, v in mine.items() if v != preset[k]}
 
     @property
