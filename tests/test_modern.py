@@ -307,6 +307,8 @@ def test_paddle_mdbc_beside_dynamic_walls():
     assert np.array_equal(hybrid.S[st.RHO, fix], walls.S[st.RHO, fix])
     assert np.array_equal(hybrid.S[st.DRHO, fix], walls.S[st.DRHO, fix])
     assert np.any(hybrid.S[st.DRHO, fix] != 0.0)
+    # the preset's paddle mDBC costs a scene without a paddle nothing: it is not switched on
+    assert hybrid.prm[pm.MDBC_PADDLE] == 1.0 and tank()[1].prm[pm.MDBC_PADDLE] == 0.0
 
 
 def test_paddle_mdbc_needs_dynamic_walls():

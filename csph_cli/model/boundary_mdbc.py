@@ -11,7 +11,7 @@ newer mDBC also does on a condition number."""
 import math
 
 from .cells import cell_coords, row_span
-from .jit import parallel, prange
+from .jit import kernel, parallel, prange
 from .kernel import kernel_grad_factor, kernel_w
 from .params import BOUNDARY, BOUNDARY_MDBC, CELL_REACH, KERNEL, MDBC_PADDLE, RHO_REF, SIGMA_K, H
 from .state import FIXED, FLUID, KIND, MASS, NX, NZ, PADDLE, RHO, WD, X, Z
@@ -74,39 +74,46 @@ def mdbc_density(S, n, prm, cstart):
                 b0 += rho_b * w
                 b1 += rho_b * gx
                 b2 += rho_b * gz
-        if a00 <= 0.0:
-            S[RHO, a] = rho_ref
-            continue
-        # the system in length-free form (unknowns rho, h d rho/dx, h d rho/dz): its
-        # condition number says whether the ghost's neighbours fix a gradient at all
-        c01, c02 = a01 / h, a02 / h
-        c10, c20 = a10 * h, a20 * h
-        m00 = a11 * a22 - a12 * a21
-        m01 = c10 * a22 - a12 * c20
-        m02 = c10 * a21 - a11 * c20
-        det = a00 * m00 - c01 * m01 + c02 * m02
-        if abs(det) < DET_MIN * a00 * a00 * a00:
-            S[RHO, a] = b0 / a00
-            continue
-        # inverse by cofactors (row-major i00 .. i22)
-        i00 = m00 / det
-        i01 = -(c01 * a22 - c02 * a21) / det
-        i02 = (c01 * a12 - c02 * a11) / det
-        i10 = -m01 / det
-        i11 = (a00 * a22 - c02 * c20) / det
-        i12 = -(a00 * a12 - c02 * c10) / det
-        i20 = m02 / det
-        i21 = -(a00 * a21 - c01 * c20) / det
-        i22 = (a00 * a11 - c01 * c10) / det
-        norm_a = max(abs(a00) + abs(c01) + abs(c02), abs(c10) + abs(a11) + abs(a12),
-                     abs(c20) + abs(a21) + abs(a22))
-        norm_i = max(abs(i00) + abs(i01) + abs(i02), abs(i10) + abs(i11) + abs(i12),
-                     abs(i20) + abs(i21) + abs(i22))
-        if norm_a * norm_i > COND_MAX:
-            S[RHO, a] = b0 / a00
-            continue
-        e1, e2 = b1 * h, b2 * h
-        rho_g = i00 * b0 + i01 * e1 + i02 * e2
-        gxr = (i10 * b0 + i11 * e1 + i12 * e2) / h
-        gzr = (i20 * b0 + i21 * e1 + i22 * e2) / h
-        S[RHO, a] = rho_g - 2.0 * d * (nx * gxr + nz * gzr)
+        S[RHO, a] = ghost_extrapolation(a00, a01, a02, a10, a11, a12, a20, a21, a22,
+                                        b0, b1, b2, h, d, nx, nz, rho_ref)
+
+
+@kernel
+def ghost_extrapolation(a00, a01, a02, a10, a11, a12, a20, a21, a22, b0, b1, b2, h, d, nx, nz,
+                        rho_ref):
+    """The boundary particle's density from its ghost's sums: the corrected system [A][rho_g,
+    grad rho_g] = b solved and extrapolated over -2 d n; the Shepard average b0 / a00 where the
+    system is singular or ill-conditioned; rho0 with no fluid at all."""
+    if a00 <= 0.0:
+        return rho_ref
+    # the system in length-free form (unknowns rho, h d rho/dx, h d rho/dz): its
+    # condition number says whether the ghost's neighbours fix a gradient at all
+    c01, c02 = a01 / h, a02 / h
+    c10, c20 = a10 * h, a20 * h
+    m00 = a11 * a22 - a12 * a21
+    m01 = c10 * a22 - a12 * c20
+    m02 = c10 * a21 - a11 * c20
+    det = a00 * m00 - c01 * m01 + c02 * m02
+    if abs(det) < DET_MIN * a00 * a00 * a00:
+        return b0 / a00
+    # inverse by cofactors (row-major i00 .. i22)
+    i00 = m00 / det
+    i01 = -(c01 * a22 - c02 * a21) / det
+    i02 = (c01 * a12 - c02 * a11) / det
+    i10 = -m01 / det
+    i11 = (a00 * a22 - c02 * c20) / det
+    i12 = -(a00 * a12 - c02 * c10) / det
+    i20 = m02 / det
+    i21 = -(a00 * a21 - c01 * c20) / det
+    i22 = (a00 * a11 - c01 * c10) / det
+    norm_a = max(abs(a00) + abs(c01) + abs(c02), abs(c10) + abs(a11) + abs(a12),
+                 abs(c20) + abs(a21) + abs(a22))
+    norm_i = max(abs(i00) + abs(i01) + abs(i02), abs(i10) + abs(i11) + abs(i12),
+                 abs(i20) + abs(i21) + abs(i22))
+    if norm_a * norm_i > COND_MAX:
+        return b0 / a00
+    e1, e2 = b1 * h, b2 * h
+    rho_g = i00 * b0 + i01 * e1 + i02 * e2
+    gxr = (i10 * b0 + i11 * e1 + i12 * e2) / h
+    gzr = (i20 * b0 + i21 * e1 + i22 * e2) / h
+    return rho_g - 2.0 * d * (nx * gxr + nz * gzr)

@@ -22,6 +22,18 @@ def tait_sound_speed(rho, rho_ref, c_ref, gamma):
     return c_ref * (rho / rho_ref) ** (0.5 * (gamma - 1.0))
 
 
+@kernel
+def state_from_density(S, i, rho_ref, b, gamma, c_ref):
+    """Particle i's pressure (eq. 9), sound speed, p / rho^2 and volume m / rho from its density:
+    what the modern gather reads per neighbour (a division per particle, not per pair)."""
+    rho = S[RHO, i]
+    p = tait_pressure(rho, rho_ref, b, gamma)
+    S[P, i] = p
+    S[C, i] = tait_sound_speed(rho, rho_ref, c_ref, gamma)
+    S[PR2, i] = p / (rho * rho)
+    S[VOL, i] = S[MASS, i] / rho
+
+
 def tait_density(p, rho_ref: float, b: float, gamma: float):
     """Eq. (9) inverted: the density that gives pressure p (hydrostatic start)."""
     return rho_ref * (1.0 + p / b) ** (1.0 / gamma)
@@ -42,14 +54,8 @@ def equation_of_state(S, n, prm):
 @parallel
 def equation_of_state_all(S, n, prm):
     """Eq. (9) for fluid and boundary particles alike: dynamic boundaries take their pressure
-    from their density too (Crespo et al. 2007). Also p / rho^2 and the volume m / rho, which the
-    modern gather reads per neighbour (a division per particle, not per pair)."""
+    from their density too (Crespo et al. 2007); with p / rho^2 and m / rho (state_from_density)."""
     rho_ref, b, gamma, c_ref = prm[RHO_REF], prm[B_TAIT], prm[GAMMA], prm[C_REF]
     for i in prange(n):
         if S[KIND, i] != RETIRED:
-            rho = S[RHO, i]
-            p = tait_pressure(rho, rho_ref, b, gamma)
-            S[P, i] = p
-            S[C, i] = tait_sound_speed(rho, rho_ref, c_ref, gamma)
-            S[PR2, i] = p / (rho * rho)
-            S[VOL, i] = S[MASS, i] / rho
+            state_from_density(S, i, rho_ref, b, gamma, c_ref)

@@ -6,7 +6,7 @@ correct (PEC), and numerical casualties retired or stopped."""
 import math
 
 from .absorption import absorb_step
-from .boundary_dynamic import clamp_boundary_density
+from .boundary_dynamic import boundary_state, clamp_boundary_density
 from .boundary_mdbc import mdbc_density
 from .casualties import retire_out_of_range
 from .cells import bin_particles, permute_carried
@@ -54,8 +54,7 @@ def prepare_rates(S, n, prm, cstart):
     """What the gather reads besides the state: mDBC densities, the renormalised gradient."""
     if int(prm[BOUNDARY]) == BOUNDARY_MDBC or prm[MDBC_PADDLE] > 0.0:
         mdbc_density(S, n, prm, cstart)
-        clamp_boundary_density(S, n, prm)
-        equation_of_state_all(S, n, prm)
+        boundary_state(S, n, prm)
     if int(prm[DIFFUSION]) == DIFFUSION_ANTUONO:
         renormalised_density_gradient(S, n, prm, cstart)
 

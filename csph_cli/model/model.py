@@ -189,6 +189,8 @@ class Model:
             self.prm[pm.PAD_ARM], self.prm[pm.PAD_AMP] = paddle.arm, 0.5 * paddle.stroke
             self.prm[pm.PAD_OMEGA], self.prm[pm.PAD_RAMP] = paddle.omega, paddle.ramp
             self.prm[pm.PAD_DIR] = paddle.direction
+            # mDBC for the paddle only where there is one: a scene without a paddle pays nothing
+            self.prm[pm.MDBC_PADDLE] = 1.0 if ph.paddle_mdbc else 0.0
             if paddle.absorbing is not None:
                 self._set_absorber(paddle.absorbing, paddle.omega)
         ncells = ncx * ncz
@@ -329,7 +331,6 @@ def _option_params(ph: Physics) -> dict:
         "rho_lo": ph.density_range[0] * ph.rho_ref, "rho_hi": ph.density_range[1] * ph.rho_ref,
         "wall_visc": ph.wall_viscosity,
         "shepard_hydro": 1.0 if ph.shepard_hydrostatic else 0.0,
-        "mdbc_paddle": 1.0 if ph.paddle_mdbc else 0.0,
         "out_of_range": pm.OUT_RETIRE if ph.out_of_range == "retire" else pm.OUT_STOP,
     }
 
