@@ -88,6 +88,37 @@ def test_a_sweep_runs_on_a_local_cluster_and_restarts(tanks):
     assert finished_summary(out / "tank_a", other.runs[0].case_hash) is None
 
 
+def test_a_stopped_run_goes_on_from_its_checkpoint(tanks):
+    """A run whose folder holds a checkpoint of the same case but no finished summary (the
+    sweep was stopped mid-way) is resumed, not started again, and ends where a run from t = 0
+    ends; a checkpoint of another case is not used."""
+    sweep = _write(tanks / "ck.yaml", {
+        "name": "ck", "cases": ["tank_a.yaml"],
+        "set": {"fluid.spacing": 0.05, "time.end": 0.05, "output.checkpoint_every": 0.02}})
+    assert runner.invoke(app, ["sweep", str(sweep)]).exit_code == 0
+    run_dir = tanks / "runs" / "ck" / "tank_a"
+    fresh = json.loads((run_dir / "summary.json").read_text())
+    assert fresh["resumed_from_t"] is None
+    (run_dir / "summary.json").unlink()  # as if stopped after its last checkpoint (t = 0.04)
+
+    again = runner.invoke(app, ["sweep", str(sweep)])
+    assert again.exit_code == 0, again.output
+    assert "1 to run (1 from their checkpoints), 0 reused" in again.output
+    resumed = json.loads((run_dir / "summary.json").read_text())
+    assert resumed["resumed_from_t"] == pytest.approx(0.04, abs=2e-3)
+    assert resumed["status"] == "ok" and resumed["steps"] == fresh["steps"]
+    assert resumed["t_end"] == fresh["t_end"]
+    assert 0 < resumed["wall_time_s"] < fresh["wall_time_s"]
+    meta = json.loads((tanks / "runs" / "ck" / "sweep.json").read_text())
+    assert meta["runs"][0]["resumed"] is True
+
+    from csph_cli.workflows.sweep import resumable
+    from csph_cli.workflows.sweep_plan import plan_sweep
+
+    other = plan_sweep(sweep, {"sph.alpha": 0.02})
+    assert not resumable(run_dir, other.runs[0].case_hash)
+
+
 def test_a_failing_run_does_not_stop_the_other(tanks):
     """A density range far tighter than the hydrostatic start stops its run at the first step
     (unstable); the run beside it finishes. On a cluster of our own, through --scheduler."""

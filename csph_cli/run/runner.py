@@ -151,8 +151,11 @@ def run_case(case: Case, out_dir: Path | None = None, progress: bool = True,
     stateful = [cb for cb in callbacks if hasattr(cb, "state")]
     if case.output.checkpoint_every > 0:
         callbacks.append(Checkpoint(out / CHECKPOINT, case.output.checkpoint_every, stateful))
+    resumed_from = None
     if resume:
         load_checkpoint(out / CHECKPOINT, model, stateful)
+        resumed_from = model.t
+    step0 = model.step  # steps taken before this invocation (a resumed run's checkpoint)
     callbacks.append(Progress(case.time.end, console=console, enabled=progress))
 
     sim = Simulation(model, case.time.end, callbacks, resumed=resume)
@@ -169,7 +172,7 @@ def run_case(case: Case, out_dir: Path | None = None, progress: bool = True,
 
         streaming_info = write_streaming(out, streaming, case, scene.still_level)
 
-    particles = model.n * model.step
+    particles = model.n * (model.step - step0)  # this invocation's, as sim.wall_time is
     watched = watch.summary()
     n_casualties = model.n_casualties
     lost = (watched["n_leaked"] + watched["n_escaped"] + n_casualties) / max(model.n_fluid, 1)
@@ -193,6 +196,9 @@ def run_case(case: Case, out_dir: Path | None = None, progress: bool = True,
         "status": status,
         "diagnosis": outcome.diagnosis or None,
         "finished_at": time.strftime("%Y-%m-%dT%H:%M:%S"), "pid": os.getpid(),
+        # None for a run from t = 0; else the checkpoint's time (wall time and particle-steps/s
+        # are then this invocation's, from that time on)
+        "resumed_from_t": resumed_from,
     }
     if track is not None:
         summary["absorption"] = track.summary()

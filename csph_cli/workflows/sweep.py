@@ -7,7 +7,9 @@ connects to a running cluster instead (dask-jobqueue on SLURM/PBS, `dask schedul
 
 A run is what `csph run` does (run_case, in the worker's process, into its own folder). A run
 whose folder already holds a summary.json with status ok for the same resolved case (hash of
-case.yaml, output.dir left out) is reused, not run again. A failed run (unstable, an exception,
+case.yaml, output.dir left out) is reused, not run again; one that holds a checkpoint.npz of the
+same resolved case but no finished summary (the sweep was stopped mid-way) is resumed from its
+checkpoint, not started again. A failed run (unstable, an exception,
 its worker died) is reported with its diagnosis and the others go on.
 """
 
@@ -41,8 +43,10 @@ def usable_cores() -> int:
 
 # ---------------------------------------------------------------- the task (runs on a worker)
 
-def execute_run(name: str, case_data: dict, out_dir: str, threads: dict, topic: str) -> dict:
-    """One run in a Dask worker: numba threads for this worker, then run_case into out_dir.
+def execute_run(name: str, case_data: dict, out_dir: str, threads: dict, topic: str,
+                resume: bool = False) -> dict:
+    """One run in a Dask worker: numba threads for this worker, then run_case into out_dir
+    (from its checkpoint when resume).
 
     threads maps a worker's address to its numba thread count ("*" is the default). Returns
     {"summary", "task_wall_s", "threads", "worker"}, or "error" (with its traceback) for an
@@ -69,7 +73,7 @@ def execute_run(name: str, case_data: dict, out_dir: str, threads: dict, topic: 
     out = {"threads": n, "worker": address}
     try:
         case = case_from_dict(case_data, source=name)
-        result = run_case(case, out_dir=Path(out_dir), progress=False)
+        result = run_case(case, out_dir=Path(out_dir), progress=False, resume=resume)
         out["summary"] = result.summary
     except Exception as exc:  # any failure of one run is reported, never raised
         out["error"] = f"{type(exc).__name__}: {exc}".replace("\n", " ")
@@ -191,10 +195,18 @@ def finished_summary(run_dir: Path, wanted_hash: str) -> dict | None:
     return summary if summary.get("status") in OK_STATUSES else None
 
 
+def resumable(run_dir: Path, wanted_hash: str) -> bool:
+    """run_dir holds a checkpoint of this very case (a run stopped mid-way)."""
+    from ..run.runner import CHECKPOINT
+
+    return ((run_dir / CHECKPOINT).exists()
+            and case_hash_of_file(run_dir / "case.yaml") == wanted_hash)
+
+
 def _record(run: PlannedRun) -> dict:
     return {"name": run.name, "case": run.case.name, "case_file": run.case_file,
             "parameters": run.parameters, "case_hash": run.case_hash, "status": "not run",
-            "reused": False, "summary": None}
+            "reused": False, "resumed": False, "summary": None}
 
 
 def run_sweep(plan: SweepPlan, scheduler: str | None = None, workers: int | None = None,
@@ -211,7 +223,7 @@ def run_sweep(plan: SweepPlan, scheduler: str | None = None, workers: int | None
     previous = _previous(plan.out)
     before = {(r.get("name"), r.get("case_hash")): r for r in previous.get("runs", [])
               if isinstance(r, dict)}
-    todo = []
+    todo, resume = [], set()
     for run in plan.runs:
         summary = finished_summary(run.dir(plan.out), run.case_hash)
         if summary is not None:
@@ -221,9 +233,13 @@ def run_sweep(plan: SweepPlan, scheduler: str | None = None, workers: int | None
         else:  # an old summary.json must not pass for this run's should it die half-way
             (run.dir(plan.out) / "summary.json").unlink(missing_ok=True)
             todo.append(run)
+            if resumable(run.dir(plan.out), run.case_hash):
+                resume.add(run.name)
+                records[run.name]["resumed"] = True
     n_reused = len(plan.runs) - len(todo)
-    _say(console, f"sweep {plan.name}: {len(plan.runs)} runs, {len(todo)} to run, {n_reused} "
-         f"reused -> {plan.out}")
+    resumed = f" ({len(resume)} from their checkpoints)" if resume else ""
+    _say(console, f"sweep {plan.name}: {len(plan.runs)} runs, {len(todo)} to run{resumed}, "
+         f"{n_reused} reused -> {plan.out}")
     info = None
     try:
         if todo:
@@ -233,11 +249,12 @@ def run_sweep(plan: SweepPlan, scheduler: str | None = None, workers: int | None
                 _say(console, f"dask: {'local cluster' if info.local else 'scheduler'} "
                      f"{info.scheduler}, {info.workers} workers, numba threads per run: "
                      f"{threads}")
-                _execute(client, plan, todo, records, info, console, live)
+                _execute(client, plan, todo, records, info, console, live, resume)
     except KeyboardInterrupt:
         done = sum(r["status"] != "not run" for r in records.values())
         _say(console, f"interrupted: {done} of {len(records)} runs finished; the same command "
-             "again runs the rest (finished runs are reused)", style="yellow")
+             "again runs the rest (finished runs are reused, stopped ones go on from their "
+             "last checkpoint)", style="yellow")
         raise
     finally:  # also when interrupted: the table holds what finished
         wall = time.perf_counter() - t0
@@ -250,7 +267,7 @@ def _say(console, text: str, style: str | None = None) -> None:
 
 
 def _execute(client, plan: SweepPlan, todo: list[PlannedRun], records: dict, info: ClusterInfo,
-             console, live: bool) -> None:
+             console, live: bool, resume: set) -> None:
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn
 
     topic = f"csph-sweep-{uuid.uuid4().hex[:12]}"
@@ -266,6 +283,7 @@ def _execute(client, plan: SweepPlan, todo: list[PlannedRun], records: dict, inf
     for run in todo:
         fut = client.submit(execute_run, run.name, run.case_data,
                             str(run.dir(plan.out).resolve()), info.threads, topic,
+                            run.name in resume,
                             key=f"csph-run-{run.name}-{uuid.uuid4().hex[:8]}", pure=False)
         futures[fut] = run
     eta = _Eta(todo, info.workers)

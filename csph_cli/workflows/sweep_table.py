@@ -101,7 +101,8 @@ def write_results(out: Path, records: list[dict], parameters: list[str], meta: d
     write_netcdf(out / "sweep.nc", rows)
     runs = [{"name": r["name"], "dir": r["name"], "case": r["case"], "case_file": r["case_file"],
              "parameters": r["parameters"], "case_hash": r["case_hash"], "status": r["status"],
-             "reused": r["reused"], "task_wall_s": r.get("task_wall_s"),
+             "reused": r["reused"], "resumed": r.get("resumed", False),
+             "task_wall_s": r.get("task_wall_s"),
              "wall_time_s": (r.get("summary") or {}).get("wall_time_s"),
              "error": r.get("error")} for r in records]
     write_json(out / "sweep.json", {**meta, "runs": runs})
