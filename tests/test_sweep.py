@@ -83,9 +83,9 @@ def test_a_sweep_runs_on_a_local_cluster_and_restarts(tanks):
     from csph_cli.workflows.sweep_plan import plan_sweep
 
     plan = plan_sweep(sweep, {"fluid.spacing": 0.05})
-    assert finished_summary(out / "tank_a", plan.runs[0].case_hash)["status"] == "ok"
+    assert finished_summary(out / "tank_a", plan.runs[0].case_data)["status"] == "ok"
     other = plan_sweep(sweep, {"fluid.spacing": 0.05, "sph.alpha": 0.02})
-    assert finished_summary(out / "tank_a", other.runs[0].case_hash) is None
+    assert finished_summary(out / "tank_a", other.runs[0].case_data) is None
 
 
 def test_a_stopped_run_goes_on_from_its_checkpoint(tanks):
@@ -116,7 +116,26 @@ def test_a_stopped_run_goes_on_from_its_checkpoint(tanks):
     from csph_cli.workflows.sweep_plan import plan_sweep
 
     other = plan_sweep(sweep, {"sph.alpha": 0.02})
-    assert not resumable(run_dir, other.runs[0].case_hash)
+    assert not resumable(run_dir, other.runs[0].case_data)
+
+
+def test_a_key_csph_gained_since_a_run_was_written_does_not_make_it_a_stranger(tanks):
+    """A case.yaml written before csph had a key (the key absent) is the planned case where the
+    plan holds that key's default, and another case where it holds anything else."""
+    from csph_cli.case import resolved_yaml
+    from csph_cli.workflows.sweep_plan import plan_sweep, same_case
+
+    sweep = _write(tanks / "gain.yaml", {"name": "gain", "cases": ["tank_a.yaml"]})
+    plan = plan_sweep(sweep, {"fluid.spacing": 0.05})
+    written = yaml.safe_load(resolved_yaml(plan.runs[0].case))
+    assert written["output"]["checkpoint_every"] == 0.0
+    del written["output"]["checkpoint_every"]  # as if the key came after the run
+    path = _write(tanks / "case.yaml", written)
+    assert same_case(path, plan.runs[0].case_data)
+    other = plan_sweep(sweep, {"fluid.spacing": 0.05, "output.checkpoint_every": 0.5})
+    assert not same_case(path, other.runs[0].case_data)
+    changed = plan_sweep(sweep, {"fluid.spacing": 0.06})
+    assert not same_case(path, changed.runs[0].case_data)
 
 
 def test_a_failing_run_does_not_stop_the_other(tanks):

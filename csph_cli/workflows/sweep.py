@@ -26,7 +26,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ..run.runner import EXIT_FLUID_LOST, EXIT_OK, EXIT_UNSTABLE
-from .sweep_plan import PlannedRun, SweepError, SweepPlan, case_hash_of_file
+from .sweep_plan import PlannedRun, SweepError, SweepPlan, same_case
 from .sweep_table import write_results
 
 OK_STATUSES = ("ok",)
@@ -181,12 +181,12 @@ class SweepResult:
         return EXIT_OK
 
 
-def finished_summary(run_dir: Path, wanted_hash: str) -> dict | None:
+def finished_summary(run_dir: Path, planned: dict) -> dict | None:
     """The summary of a finished run of this very case in run_dir (status ok), else None."""
     import json
 
     path = run_dir / "summary.json"
-    if not path.exists() or case_hash_of_file(run_dir / "case.yaml") != wanted_hash:
+    if not path.exists() or not same_case(run_dir / "case.yaml", planned):
         return None
     try:
         summary = json.loads(path.read_text())
@@ -195,12 +195,12 @@ def finished_summary(run_dir: Path, wanted_hash: str) -> dict | None:
     return summary if summary.get("status") in OK_STATUSES else None
 
 
-def resumable(run_dir: Path, wanted_hash: str) -> bool:
+def resumable(run_dir: Path, planned: dict) -> bool:
     """run_dir holds a checkpoint of this very case (a run stopped mid-way)."""
     from ..run.runner import CHECKPOINT
 
     return ((run_dir / CHECKPOINT).exists()
-            and case_hash_of_file(run_dir / "case.yaml") == wanted_hash)
+            and same_case(run_dir / "case.yaml", planned))
 
 
 def _record(run: PlannedRun) -> dict:
@@ -225,7 +225,7 @@ def run_sweep(plan: SweepPlan, scheduler: str | None = None, workers: int | None
               if isinstance(r, dict)}
     todo, resume = [], set()
     for run in plan.runs:
-        summary = finished_summary(run.dir(plan.out), run.case_hash)
+        summary = finished_summary(run.dir(plan.out), run.case_data)
         if summary is not None:
             records[run.name].update(status=summary["status"], summary=summary, reused=True,
                                      task_wall_s=before.get((run.name, run.case_hash), {})
@@ -233,7 +233,7 @@ def run_sweep(plan: SweepPlan, scheduler: str | None = None, workers: int | None
         else:  # an old summary.json must not pass for this run's should it die half-way
             (run.dir(plan.out) / "summary.json").unlink(missing_ok=True)
             todo.append(run)
-            if resumable(run.dir(plan.out), run.case_hash):
+            if resumable(run.dir(plan.out), run.case_data):
                 resume.add(run.name)
                 records[run.name]["resumed"] = True
     n_reused = len(plan.runs) - len(todo)

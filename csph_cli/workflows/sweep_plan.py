@@ -13,6 +13,7 @@ import hashlib
 import itertools
 import json
 import re
+import typing
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Annotated, Any
@@ -160,13 +161,57 @@ def case_hash(data: dict) -> str:
     return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 
-def case_hash_of_file(path: Path) -> str | None:
-    """case_hash of a run folder's case.yaml (None when it is missing or unreadable)."""
+def same_case(path: Path, planned: dict) -> bool:
+    """Whether a run folder's case.yaml is the planned resolved case (output.dir left out).
+
+    A key that csph gained after the folder was written is absent from its case.yaml; it counts
+    as the same only where the plan has it at the schema's own default (a new option left
+    off). A key whose planned value differs from that default, a preset's choice included
+    (a preset that came to set it changed the run), makes it another case.
+    """
     try:
         data = yaml.load(Path(path).read_text(encoding="utf-8"), Loader=CaseLoader)
     except (OSError, yaml.YAMLError, UnicodeDecodeError):
-        return None
-    return case_hash(data) if isinstance(data, dict) else None
+        return False
+    if not isinstance(data, dict):
+        return False
+    return case_hash(data) == case_hash(_without_new_defaults(planned, data, Case))
+
+
+def _without_new_defaults(planned: dict, old: dict, cls) -> dict:
+    """planned less the keys absent from old that hold cls's plain default."""
+    out = {}
+    for key, value in planned.items():
+        field = cls.model_fields.get(key) if cls is not None else None
+        if key not in old:
+            if field is not None and not field.is_required() and value == _plain(
+                    field.get_default(call_default_factory=True)):
+                continue
+            out[key] = value
+        elif isinstance(value, dict) and isinstance(old[key], dict):
+            sub = _model_class(field.annotation) if field is not None else None
+            out[key] = _without_new_defaults(value, old[key], sub)
+        else:
+            out[key] = value
+    return out
+
+
+def _model_class(annotation):
+    """The pydantic model inside an annotation (Wavemaker | None -> Wavemaker), else None."""
+    if isinstance(annotation, type) and issubclass(annotation, BaseModel):
+        return annotation
+    for arg in typing.get_args(annotation):
+        found = _model_class(arg)
+        if found is not None:
+            return found
+    return None
+
+
+def _plain(value: Any) -> Any:
+    """A default as resolved_yaml writes it (a model as its dict, None left out)."""
+    if isinstance(value, BaseModel):
+        return value.model_dump(mode="json", exclude_none=True)
+    return value
 
 
 def value_text(value: Any) -> str:
