@@ -24,7 +24,7 @@ PERIOD, DEPTH = 1.2, 0.2
 GAUGES = [0.4, 0.6, 0.8, 1.0]
 
 
-def mini_flume(absorption: str, kind: str = "flap", end: float = 14.4) -> dict:
+def mini_flume(absorption: str, kind: str = "flap", end: float = 24.0) -> dict:
     """1.3 wave lengths of flume closed by a vertical wall: every wave comes back to the paddle."""
     return {
         "name": f"mini_{kind}_{absorption}", "fluid": {"spacing": 0.04, "depth": DEPTH},
@@ -51,7 +51,9 @@ def period_rms(out) -> np.ndarray:
 
 
 def spread(values) -> float:
-    return float((np.max(values) - np.min(values)) / np.mean(values))
+    """Period-to-period scatter of the wave's energy: std / mean (a beat swings it, noise
+    alone leaves a few per cent at this coarse spacing, where H is 0.75 dx)."""
+    return float(np.std(values) / np.mean(values))
 
 
 @pytest.fixture(scope="module")
@@ -62,25 +64,26 @@ def flume_runs(tmp_path_factory):
 
 
 def test_with_absorption_the_standing_wave_settles_without_it_it_beats(flume_runs):
-    """Over periods 6-12 (after the first return of the wave) the absorbing flume's wave
-    energy stays within a few per cent; the rigid paddle's re-reflections make it beat (it
-    fell by a quarter here: measured 2.9 % against 24 %)."""
+    """Over periods 6-20 (after the first return of the wave) the absorbing flume's wave
+    energy scatters by a few per cent from period to period; the rigid paddle's
+    re-reflections make it beat (measured: 3.0 % against 15 %; max - min over the mean, 11 %
+    against 49 %)."""
     settled = spread(period_rms(flume_runs["active"].out_dir)[6:])
     beating = spread(period_rms(flume_runs["none"].out_dir)[6:])
-    assert settled < 0.08
-    assert beating > 0.15
+    assert settled < 0.05
+    assert beating > 0.10
     assert beating > 3 * settled
 
 
 def test_the_absorbing_paddle_does_not_drift(flume_runs):
     """The correction's mean over the last periods stays a small fraction of the stroke
-    (measured -2.4 mm of a 70 mm stroke), and paddle.csv records it."""
+    (measured -3.4 mm of a 70 mm stroke), and paddle.csv records it."""
     result = flume_runs["active"]
     info = result.summary["absorption"]
     assert abs(info["correction_mean_last_10_periods"]) < 0.1 * info["stroke"]
     assert info["correction_max"] > 0.05 * info["stroke"]  # it did absorb something
     track = np.loadtxt(result.out_dir / "paddle.csv", delimiter=",", skiprows=1)
-    assert track.shape[1] == 3 and track[-1, 0] == pytest.approx(14.4, abs=0.05)
+    assert track.shape[1] == 3 and track[-1, 0] == pytest.approx(24.0, abs=0.05)
     assert "absorption" not in flume_runs["none"].summary
     assert not (flume_runs["none"].out_dir / "paddle.csv").exists()
 
@@ -89,7 +92,7 @@ def test_a_piston_absorbs_too(tmp_path):
     run = run_case(case_from_dict(mini_flume("active", "piston"), source="test"), tmp_path,
                    progress=False)
     assert run.summary["status"] == "ok"
-    assert spread(period_rms(tmp_path)[6:]) < 0.08
+    assert spread(period_rms(tmp_path)[6:]) < 0.05
     info = run.summary["absorption"]
     assert abs(info["correction_mean_last_10_periods"]) < 0.1 * info["stroke"]
 

@@ -308,3 +308,19 @@ def test_resolved_yaml_round_trips_every_field(tmp_path):
     assert isinstance(Case.model_validate(data), Case)
     again = load_case(write(tmp_path, resolved_yaml(case), "r.yaml"))
     assert again.model_dump() == case.model_dump()
+
+
+def test_a_stored_case_without_a_newer_key_reads_as_what_csph_did_then():
+    """case/history.py: a case.yaml from before `absorption_q` ran with Q = 2 (today's default
+    is 1), one from before `paddle_boundary` had the paddle as the walls; a key whose parent is
+    absent (no wavemaker) is not made up, and a key that is there is kept."""
+    from csph_cli.case.history import with_before_keys
+
+    stored = {"sph": {"scheme": "modern"}, "geometry": {"wavemaker": {"type": "flap"}}}
+    filled = with_before_keys(stored)
+    assert filled["geometry"]["wavemaker"]["absorption_q"] == 2.0
+    assert filled["sph"]["paddle_boundary"] == "same" and filled["sph"]["shepard_form"] == "plain"
+    assert "absorption_q" not in stored["geometry"]["wavemaker"]  # a copy
+    assert "wavemaker" not in with_before_keys({"sph": {}, "geometry": {}})["geometry"]
+    kept = with_before_keys({"sph": {"shepard_form": "hydrostatic"}})
+    assert kept["sph"]["shepard_form"] == "hydrostatic"

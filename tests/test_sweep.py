@@ -138,6 +138,25 @@ def test_a_key_csph_gained_since_a_run_was_written_does_not_make_it_a_stranger(t
     assert not same_case(path, changed.runs[0].case_data)
 
 
+def test_a_run_from_before_a_key_is_matched_by_what_it_did_then(tanks):
+    """A flap flume's case.yaml from before `absorption_q` (its absorber had Q = 2) is not
+    today's default (Q = 1), and is the case that asks for Q = 2."""
+    from csph_cli.case import resolved_yaml
+    from csph_cli.workflows.sweep_plan import plan_sweep, same_case
+
+    (tanks / "flap.yaml").write_text((ROOT / "cases" / "zhang2001.yaml").read_text())
+    sweep = _write(tanks / "flap_sweep.yaml", {
+        "name": "flap", "cases": ["flap.yaml"],
+        "set": {"fluid.spacing": 0.05, "geometry.wavemaker.absorption": "active"}})
+    today = plan_sweep(sweep, {})
+    written = yaml.safe_load(resolved_yaml(today.runs[0].case))
+    del written["geometry"]["wavemaker"]["absorption_q"]
+    path = _write(tanks / "case.yaml", written)
+    assert not same_case(path, today.runs[0].case_data)
+    then = plan_sweep(sweep, {"geometry.wavemaker.absorption_q": 2.0})
+    assert same_case(path, then.runs[0].case_data)
+
+
 def test_a_failing_run_does_not_stop_the_other(tanks):
     """A density range far tighter than the hydrostatic start stops its run at the first step
     (unstable); the run beside it finishes. On a cluster of our own, through --scheduler."""

@@ -72,6 +72,10 @@ def test_exact_standing_wave_gives_zero_error(tmp_path):
     assert m["antinode1_position"]["value"] == pytest.approx(L / 2, abs=0.03)
     assert m["wavelength_formed"]["value"] == pytest.approx(L, abs=0.02)
     assert m["wall_amplitude"]["value"] == pytest.approx(f["height"], rel=0.01)
+    # eq. (19) is an incident wave of height H and its full reflection
+    assert m["standing_amplitude_wall_fit"]["value"] == pytest.approx(f["height"], rel=1e-3)
+    assert m["incident_height_at_wall"]["value"] == pytest.approx(f["height"], rel=1e-3)
+    assert m["wall_reflection"]["value"] == pytest.approx(1.0, abs=1e-3)
     assert m["mean_level_offset"]["value"] == pytest.approx(-0.004, abs=1e-9)
     # the gauge at 0.40 m below still water sits at z = 0.25: linear theory 0.226 m/s
     lin = m["U_linear_theory_same_point"]["value"]
@@ -125,3 +129,16 @@ def test_still_tank_validation_end_to_end_short(tmp_path):
     assert abs(m["bed_pressure_boundary"]["error_percent"]) < 5  # -0.9 % at dx 0.02
     assert abs(m["surface_drift_after_1s_dx"]["value"]) < 0.1
     assert m["surface_oscillation_after_1s_dx"]["value"] < 0.1
+
+
+def test_a_partial_standing_wave_splits_into_its_two_waves():
+    """A row of gauges over one L: a 0.04 m wave towards the wall and 0.01 m back, recovered
+    with the wall at x = 0 and a misfit of zero."""
+    from csph_cli.analysis.wave_separation import split_row
+
+    t, X = np.arange(0.0, 10.0, 0.01), np.arange(0.1, 2.7, 0.05)
+    omega, k = 2 * math.pi / 1.4, 2.28
+    eta = (0.04 * np.cos(omega * t[:, None] + k * X) + 0.01 * np.cos(omega * t[:, None] - k * X))
+    a_i, a_r, misfit = split_row(t, eta, -X, omega, k, 2.0, 9.0)
+    assert (abs(a_i), abs(a_r)) == pytest.approx((0.04, 0.01), abs=1e-9)
+    assert abs(a_i + a_r) == pytest.approx(0.05, abs=1e-9) and misfit < 1e-9

@@ -29,9 +29,17 @@ def separate(t, eta, x, omega: float, k: float, t_lo: float, t_hi: float,
     split over the row (Mansard & Funke 1980, at one frequency), with the waves' amplitude
     decay a (1/m, `damping`; each wave loses height in the sense it travels). The gauges
     should span L/2 or more."""
-    c, xs = _harmonics(t, eta, x, omega, t_lo, t_hi)
-    a_i, a_r, _ = _split(c, xs, k, damping)
+    a_i, a_r, _ = split_row(t, eta, x, omega, k, t_lo, t_hi, damping)
     return a_i, a_r
+
+
+def split_row(t, eta, x, omega: float, k: float, t_lo: float, t_hi: float,
+              damping: float = 0.0) -> tuple[complex, complex, float]:
+    """`separate`, with the split's misfit: the RMS of (row - the two waves) over the RMS of
+    the row's period-T harmonics (0 for a row that is exactly two such waves)."""
+    c, xs = _harmonics(t, eta, x, omega, t_lo, t_hi)
+    a_i, a_r, misfit = _split(c, xs, k, damping)
+    return a_i, a_r, math.sqrt(misfit / float(np.sum(np.abs(c) ** 2)))
 
 
 def window_starts(t, period: float, t_from: float, periods: int = 1) -> np.ndarray:

@@ -34,11 +34,6 @@ MODERN = {
 
 PRESETS = {"paper": PAPER, "modern": MODERN}
 
-# what a run made before a key existed did, for reading its stored case: the Shepard filter was
-# eq. (18) in every scheme until `shepard_form` came
-BEFORE_KEYS = {"shepard_form": "plain"}
-
-
 def overlay(base: dict, extra: dict) -> dict:
     """base with extra laid over it, mapping by mapping: `density_diffusion: {delta: 0.05}`
     beside `scheme: modern` keeps the preset's Fourtakas type and changes only delta."""

@@ -93,6 +93,10 @@ class Wavemaker(_Model):
     facing: Literal["+x", "-x"] | None = None
     # active absorption of the waves coming back (model/absorption.py); YAML reads off as false
     absorption: Literal["none", "active"] = "none"
+    # the quality Q of the absorber's band-pass about omega: unit gain and zero phase at omega
+    # whatever Q; a lower Q absorbs a wider band (a flume's long-wave modes too) and lets the
+    # paddle wander more (measured, docs/validation.md: Q = 1 sends back 3.7 %, Q = 2 6.7 %)
+    absorption_q: Annotated[float, Strict(), Field(ge=0.1, le=20)] = 1.0
 
     @field_validator("absorption", mode="before")
     @classmethod

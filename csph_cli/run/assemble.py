@@ -62,7 +62,7 @@ def paddle_of(case: Case, scene: Scene) -> Paddle | None:
             gain=(2.0 * math.pi / wm.period)
             / wavemaker_height_to_stroke(wm.type, wm.period, d, hinge, g),
             wavenumber=wavenumber(wm.period, d, g), still_level=d,
-            scan_from=0.5 * (hinge + d), limit=max(limit, 0.0))
+            scan_from=0.5 * (hinge + d), limit=max(limit, 0.0), quality=wm.absorption_q)
     return Paddle(kind=wm.type, x=wm.x, hinge_z=hinge, arm=arm, stroke=stroke,
                   omega=2.0 * math.pi / wm.period, ramp=wm.ramp,
                   direction=-1 if wm.facing == "-x" else 1, absorbing=absorber)

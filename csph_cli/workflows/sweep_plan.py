@@ -22,6 +22,7 @@ import yaml
 from pydantic import BaseModel, ConfigDict, Field, Strict, ValidationError, field_validator
 
 from ..case import Case, CaseError, CaseLoader, load_case, resolved_yaml
+from ..case.history import with_before_keys
 from ..run.assemble import paddle_of
 from ..run.checks import estimate
 from ..scene import SceneError, build_scene
@@ -164,10 +165,11 @@ def case_hash(data: dict) -> str:
 def same_case(path: Path, planned: dict) -> bool:
     """Whether a run folder's case.yaml is the planned resolved case (output.dir left out).
 
-    A key that csph gained after the folder was written is absent from its case.yaml; it counts
-    as the same only where the plan has it at the schema's own default (a new option left
-    off). A key whose planned value differs from that default, a preset's choice included
-    (a preset that came to set it changed the run), makes it another case.
+    A key that csph gained after the folder was written is absent from its case.yaml. Where
+    case/history.py records what csph did before the key came, the folder ran with that;
+    otherwise it counts as the same only where the plan has the key at the schema's own
+    default (a new option left off). Any other planned value, a preset's choice included (a
+    preset that came to set it changed the run), makes it another case.
     """
     try:
         data = yaml.load(Path(path).read_text(encoding="utf-8"), Loader=CaseLoader)
@@ -175,6 +177,7 @@ def same_case(path: Path, planned: dict) -> bool:
         return False
     if not isinstance(data, dict):
         return False
+    data = with_before_keys(data)  # a key csph gained since: what its absence meant then
     return case_hash(data) == case_hash(_without_new_defaults(planned, data, Case))
 
 

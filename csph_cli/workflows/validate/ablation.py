@@ -8,7 +8,7 @@ from pathlib import Path
 
 import yaml
 
-from ...case.presets import BEFORE_KEYS
+from ...case.history import with_before_keys
 from ...case.schema import SPH
 from ...output import write_json, write_text
 from ...output.report import markdown_table, text_table
@@ -81,8 +81,9 @@ def measured(folder: Path, spacing: float | None, sph: dict) -> dict | None:
         return None
     today = validation_case(spacing, folder, sph=sph)
     then = yaml.safe_load(ran.read_text())
-    # a key added since the row ran: what the code did before it (BEFORE_KEYS), else its default
-    then_sph = {**{k: v for k, v in BEFORE_KEYS.items() if k not in then["sph"]}, **then["sph"]}
+    # a key added since the row ran: what the code did before it (case/history.py), else its
+    # default
+    then_sph = with_before_keys(then)["sph"]
     same = (then["fluid"]["spacing"] == today.fluid.spacing
             and SPH.model_validate(then_sph) == today.sph)
     if not same:

@@ -18,6 +18,7 @@ import yaml
 
 from ...analysis import standing as st
 from ...analysis import theory
+from ...analysis.wave_separation import split_row
 from ...case import CaseLoader, case_from_dict
 from ...case.presets import overlay
 from ...output import write_json, write_text
@@ -124,6 +125,14 @@ def analyse(gauges: xr.Dataset, f: dict) -> dict:
     j = int(np.argmin(np.abs(z - z_target)))
     u_linear = theory.standing_wave_u_amplitude(0.25 * length, z, height, period, d)
     wall_amp = float(amp[0])
+    # the standing amplitude at the wall from the row: the gauges nearest the wall read low
+    # (their fluid-only kernel sum is cut by the wall's layers, within 2 h = 3.4 dx), so the
+    # period-T harmonics of the gauges from 4 dx to one L out are split into the incident and
+    # the reflected wave (Mansard & Funke, no decay over that L), carried to the wall
+    dx = float(gauges.attrs.get("spacing", X[1] - X[0]))
+    row = (X >= 4.0 * dx) & (X <= length)
+    a_inc, a_ref, fit_residual = split_row(t, eta[:, row], -X[row], omega, k, t_lo, t_hi)
+    standing_wall = abs(a_inc + a_ref)
     m = {
         "U_node_max": metric(float(umax[j]), U_EXPERIMENT, "m/s",
                              f"max abs(u) at x = L/4 from the wall, z = {z[j]:.2f} m "
@@ -149,6 +158,14 @@ def analyse(gauges: xr.Dataset, f: dict) -> dict:
                                     f"the paper {L_PAPER} m"),
         "wall_amplitude": metric(wall_amp, height, "m",
                                  "standing amplitude at the wall; eq. (19) gives H"),
+        "standing_amplitude_wall_fit": metric(
+            standing_wall, height, "m", "|A_I + A_R| at the wall, the row from 4 dx to L "
+            f"split into incident and reflected waves (residual {fit_residual:.1%}); "
+            "eq. (19) gives H"),
+        "incident_height_at_wall": metric(2 * abs(a_inc), height, "m",
+                                          "the incident wave of that split, at the wall"),
+        "wall_reflection": metric(abs(a_ref) / abs(a_inc), 1.0, "",
+                                  "reflected over incident amplitude of that split"),
         "mean_level_offset": metric(float(np.nanmean(mean)), None, "m",
                                     "mean surface in the window minus the still level"),
     }
