@@ -267,6 +267,13 @@ def _run_validation(name: str, out: Path, spacing: float | None, sweep_dx: list 
 
         sweep(sweep_dx, out, end=end, echo=typer.echo, sph=sph)
         return out / "convergence.md"
+    elif runs:
+        from .workflows.validate.zhang2001 import measure_run
+
+        try:
+            measure_run(runs[0], out, echo=typer.echo)
+        except ValueError as exc:
+            _fail(f"--from {exc}")
     else:
         from .workflows.validate.zhang2001 import run_one
 
@@ -301,9 +308,10 @@ def validate(name: str = typer.Argument(..., help=" | ".join(VALIDATIONS)),
                                         help="sph.scheme of every run: paper | modern "
                                         "(default paper; streaming: both)"),
              runs: list[Path] = typer.Option(None, "--from",
-                                             help="streaming, absorption: measure these "
-                                             "finished run folders instead of running "
-                                             "(absorption: zone, wall, rigid)"),
+                                             help="streaming, absorption, zhang2001: measure "
+                                             "these run folders instead of running "
+                                             "(absorption: zone, wall, rigid; zhang2001: "
+                                             "one, finished or stopped after its window)"),
              threads: int = ThreadsOption,
              sets: list[str] = typer.Option(None, "--set",
                                             help="an sph key for every run, KEY=VALUE read "
@@ -317,14 +325,22 @@ def validate(name: str = typer.Argument(..., help=" | ".join(VALIDATIONS)),
         _fail(f"validate: unknown validation {name!r}; allowed: {', '.join(VALIDATIONS)}")
     scheme_given = scheme is not None
     sph = _validation_sph(scheme or "paper", name, sets)
-    if runs and name not in ("streaming", "absorption"):
-        _fail(f"--from: only for the streaming and absorption validations, not {name}")
+    if runs and name not in ("streaming", "absorption", "zhang2001"):
+        _fail(f"--from: only for the streaming, absorption and zhang2001 validations, not "
+              f"{name}")
+    if runs and name == "zhang2001" and (len(runs) != 1 or spacings is not None):
+        _fail("--from: zhang2001 takes one run folder (its run/ folder: case.yaml, gauges.nc, "
+              "summary.json), without --spacings")
     if runs and name == "absorption" and len(runs) != 3:
         _fail("--from: absorption takes three run folders, in this order: zone, wall, rigid")
     for r in runs or []:
         if name == "streaming" and not (r / "streaming.nc").exists():
             _fail(f"--from {r}: no streaming.nc there (a finished run with "
                   "analysis.steady_streaming); allowed: run folders of the vertical-wall case")
+        if name == "zhang2001" and not all((r / n).exists() for n in (
+                "case.yaml", "gauges.nc", "summary.json")):
+            _fail(f"--from {r}: not a run folder; allowed: a folder with case.yaml, gauges.nc "
+                  "and summary.json (a zhang2001 validation's run/)")
     row_names = _ablation_rows(name, rows)
     _threads(threads)
     out = out or Path("runs") / "validate" / name

@@ -161,9 +161,13 @@ def test_set_bad_input_is_one_line(bad, words):
 
 
 def test_validate_from_is_checked_before_anything_runs(tmp_path):
-    """--from: only for streaming and absorption, three folders for absorption, and a streaming
-    folder must hold streaming.nc; each a one-line error, exit 2."""
-    cases = [(["validate", "zhang2001", "--from", str(tmp_path)], "--from"),
+    """--from: only for streaming, absorption and zhang2001, three folders for absorption, one
+    run folder for zhang2001, and a streaming folder must hold streaming.nc; each a one-line
+    error, exit 2."""
+    cases = [(["validate", "dambreak", "--from", str(tmp_path)], "--from"),
+             (["validate", "zhang2001", "--from", str(tmp_path)], "not a run folder"),
+             (["validate", "zhang2001", "--from", str(tmp_path), "--from", str(tmp_path)],
+              "one run folder"),
              (["validate", "absorption", "--from", str(tmp_path)], "three run folders"),
              (["validate", "streaming", "--from", str(tmp_path)], "no streaming.nc")]
     for args, needle in cases:

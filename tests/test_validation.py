@@ -142,3 +142,38 @@ def test_a_partial_standing_wave_splits_into_its_two_waves():
     a_i, a_r, misfit = split_row(t, eta, -X, omega, k, 2.0, 9.0)
     assert (abs(a_i), abs(a_r)) == pytest.approx((0.04, 0.01), abs=1e-9)
     assert abs(a_i + a_r) == pytest.approx(0.05, abs=1e-9) and misfit < 1e-9
+
+
+def fake_run_folder(tmp_path, status="interrupted", t_end=12.0):
+    """A zhang2001 validation's run/ folder holding the exact standing wave's gauges."""
+    from csph_cli.case import resolved_yaml
+
+    gauges, f = synthetic_gauges(tmp_path)
+    case, _ = zh.validation_case(0.02, tmp_path)
+    run = tmp_path / "run"
+    run.mkdir(exist_ok=True)
+    (run / "case.yaml").write_text(resolved_yaml(case))
+    gauges.sel(time=slice(0, t_end)).to_netcdf(run / "gauges.nc")
+    (run / "summary.json").write_text(json.dumps({
+        "status": status, "t_end": t_end, "n_fluid": 1, "n_boundary": 1, "steps": 1,
+        "wall_time_s": 1.0, "particle_steps_per_s": 1.0, "threads": 1}))
+    return run, f
+
+
+def test_a_run_stopped_after_its_window_is_measured_from_its_folder(tmp_path):
+    """`csph validate zhang2001 --from RUN`: the same numbers as from the gauges themselves."""
+    run, f = fake_run_folder(tmp_path)
+    out = tmp_path / "measured"
+    data = zh.measure_run(run, out, echo=lambda *a: None)
+    assert data["window_clean"] and data["status"] == "interrupted"
+    assert data["spacing"] == 0.02 and data["scheme"] == "paper"
+    m = data["metrics"]
+    assert m["standing_amplitude_wall_fit"]["value"] == pytest.approx(f["height"], rel=1e-3)
+    assert m["surface_rms_crest"]["value"] < 1e-3
+    assert "stopped there, after the window's end" in (out / "report.md").read_text()
+
+
+def test_a_run_stopped_inside_its_window_is_refused(tmp_path):
+    run, _ = fake_run_folder(tmp_path, t_end=10.0)
+    with pytest.raises(ValueError, match="stopped after the clean window's end"):
+        zh.measure_run(run, tmp_path / "measured", echo=lambda *a: None)

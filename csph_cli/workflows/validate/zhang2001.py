@@ -8,6 +8,7 @@ antinodes of the envelope, the wave length formed, and the maximum horizontal ve
 first node against the experiment, the paper's models and linear theory.
 """
 
+import json
 import math
 import sys
 from pathlib import Path
@@ -256,18 +257,39 @@ def run_one(spacing: float | None, out: Path, end: float | None = None, progress
     s = run.summary
     if s["status"] != "ok":
         raise RuntimeError(f"the validation run stopped: {s['status']} ({s.get('diagnosis')})")
-    with xr.open_dataset(run.out_dir / "gauges.nc") as ds:
+    return measure(run.out_dir, s, case.fluid.spacing, case.sph.record(), f, out, echo)
+
+
+def measure_run(run_dir: Path, out: Path, echo=print) -> dict:
+    """`--from`: measure a run of this validation already on disk (its folder holds case.yaml,
+    gauges.nc and summary.json), finished or stopped (status interrupted) once its gauges
+    cover the clean window; the numbers are those `run_one` gives from the same gauges."""
+    stored = yaml.load((run_dir / "case.yaml").read_text(), Loader=CaseLoader)
+    case = case_from_dict(stored, source=str(run_dir / "case.yaml"))
+    s = json.loads((run_dir / "summary.json").read_text())
+    f = flume_facts(stored)
+    t_lo, t_hi = st.clean_window(f["flume_length"], f["L"], f["period"], f["depth"], f["ramp"])
+    if s["status"] not in ("ok", "interrupted") or s["t_end"] < t_hi:
+        raise ValueError(f"{run_dir}: status {s['status']} at t = {s['t_end']:.2f} s; allowed: "
+                         f"finished, or stopped after the clean window's end ({t_hi:.2f} s)")
+    out.mkdir(parents=True, exist_ok=True)
+    return measure(run_dir, s, case.fluid.spacing, case.sph.record(), f, out, echo)
+
+
+def measure(run_dir: Path, s: dict, dx: float, sph_record: dict, f: dict, out: Path,
+            echo=print) -> dict:
+    """validation.json, report.md and the figures of one run's gauges."""
+    with xr.open_dataset(run_dir / "gauges.nc") as ds:
         gauges = ds.load()
     result = analyse(gauges, f)
     files = figures(result, gauges, f, out)
-    dx = case.fluid.spacing
     label = f"csph, dx {dx:g} m ({s['wall_time_s']:.0f} s wall, {s['threads']} threads)"
     rows = table2_rows(result["metrics"], label)
-    data = {"case": "zhang2001", "spacing": dx, **case.sph.record(),
+    data = {"case": "zhang2001", "spacing": dx, **sph_record,
             "run": {k: s[k] for k in (
         "n_fluid", "n_boundary", "steps", "t_end", "wall_time_s", "particle_steps_per_s",
-        "threads")}, "window_s": result["window"], "window_clean": result["window_clean"],
-        "metrics": result["metrics"],
+        "threads")}, "status": s["status"], "window_s": result["window"],
+        "window_clean": result["window_clean"], "metrics": result["metrics"],
         "figures": files}
     write_json(out / "validation.json", data)
     write_text(out / "report.md", report_text(data, rows, result, f))
@@ -285,7 +307,9 @@ def report_text(data: dict, rows: list[list], result: dict, f: dict) -> str:
         f"scheme {data['scheme_label']}, "
         f"dx {data['spacing']} m: {r['n_fluid']} fluid + {r['n_boundary']} boundary particles, "
         f"{r['steps']} steps to t = {r['t_end']:.2f} s in {r['wall_time_s']:.0f} s wall "
-        f"({r['particle_steps_per_s']:.3g} particle-steps/s, {r['threads']} threads).", "",
+        f"({r['particle_steps_per_s']:.3g} particle-steps/s, {r['threads']} threads)"
+        + (", stopped there, after the window's end (measured with `--from`)."
+           if data.get("status") == "interrupted" else "."), "",
         "## Time window",
         f"Measured over {lo:.2f} s to {hi:.2f} s. The full-height waves leave the paddle when the "
         f"{f['ramp']} s ramp ends and travel at the linear group velocity c_g = "
