@@ -4,10 +4,11 @@
 # the streaming is averaged over 10 periods of that steady state, from 9 T = 21.69 s (the
 # ramp, 4.82 s, plus a round trip of the 8 m to the toe at c_g 1.545 m/s, 10.4 s, plus one more
 # for the absorber to settle; docs/slopes.md measures the incident wave period by period).
-# This file: the modern scheme alone, for the finest spacing (docs/slopes.md ran it at dx 0.01:
-#   csph sweep sweeps/slopes_modern.yaml --set fluid.spacing=0.01 --workers 3
-# three runs on two cores, resumed from their checkpoints when stopped). sweeps/slopes.yaml
-# has both schemes.
+# This file: the modern scheme alone, for the finest spacing (docs/slopes.md ran its 2:1 case
+# at dx 0.015 and 0.01:
+#   csph sweep sweeps/slopes_modern.yaml --set fluid.spacing=0.015 --out runs/study_dx0.015
+# three runs on two cores, about 1.5 h at dx 0.015 and 3.5 h at dx 0.01; a run stopped mid-way
+# resumes from its checkpoint). sweeps/slopes.yaml has both schemes.
 # Case paths are relative to the folder csph is run from (the repository's root here).
 name: slopes_modern
 cases: [cases/slope_vertical.yaml, cases/slope_1to2.yaml, cases/slope_2to1.yaml]
