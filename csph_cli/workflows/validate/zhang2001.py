@@ -8,7 +8,6 @@ antinodes of the envelope, the wave length formed, and the maximum horizontal ve
 first node against the experiment, the paper's models and linear theory.
 """
 
-import json
 import math
 import sys
 from pathlib import Path
@@ -24,7 +23,7 @@ from ...case import CaseLoader, case_from_dict
 from ...case.presets import overlay
 from ...output import write_json, write_text
 from ...output.report import figure, markdown_table, metric, save, text_table
-from ...run.runner import run_case
+from ...run.runner import read_summary, run_case
 
 CASE_FILE = Path(__file__).resolve().parents[3] / "cases" / "zhang2001.yaml"
 U_EXPERIMENT, U_RANS_VOF, U_PAPER = 0.37, 0.38, 0.3651
@@ -264,9 +263,9 @@ def measure_run(run_dir: Path, out: Path, echo=print) -> dict:
     """`--from`: measure a run of this validation already on disk (its folder holds case.yaml,
     gauges.nc and summary.json), finished or stopped (status interrupted) once its gauges
     cover the clean window; the numbers are those `run_one` gives from the same gauges."""
-    stored = yaml.load((run_dir / "case.yaml").read_text(), Loader=CaseLoader)
+    stored = case_data(run_dir / "case.yaml")
     case = case_from_dict(stored, source=str(run_dir / "case.yaml"))
-    s = json.loads((run_dir / "summary.json").read_text())
+    s = read_summary(run_dir)
     f = flume_facts(stored)
     t_lo, t_hi = st.clean_window(f["flume_length"], f["L"], f["period"], f["depth"], f["ramp"])
     if s["status"] not in ("ok", "interrupted") or s["t_end"] < t_hi:
