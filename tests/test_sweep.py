@@ -210,3 +210,20 @@ def test_a_bad_sweep_fails_in_one_line_before_anything_runs(tanks, data, args, w
     for w in words:
         assert w in text, text
     assert not (tanks / "runs").exists()
+
+
+def test_the_local_cluster_workers_run_without_dask_s_profiler():
+    """The workers inherit the quiet settings: no 10 ms stack sampling beside a run, the event
+    loop ticking once a second (csph_cli/workflows/sweep.py, LOCAL_CLUSTER_CONFIG)."""
+    import dask
+
+    from csph_cli.workflows.sweep import connect
+
+    def settings():
+        return (dask.config.get("distributed.worker.profile.enabled"),
+                dask.config.get("distributed.admin.tick.interval"))
+
+    with connect(None, 1, 1) as (client, info):
+        seen = list(client.run(settings).values())
+    assert info.local and info.workers == 1
+    assert seen == [(False, "1s")]

@@ -84,6 +84,20 @@ def execute_run(name: str, case_data: dict, out_dir: str, threads: dict, topic: 
 
 # ---------------------------------------------------------------- the cluster
 
+# The local cluster's settings; its worker processes inherit them. A run that kills its worker
+# (memory, a crash) fails once and is not retried elsewhere. The rest quiets Dask's own
+# bookkeeping, which a sweep of hour-long runs does not need: its statistical profiler samples
+# the run's thread every 10 ms and its event loop ticks every 20 ms, and a numba kernel holds
+# the GIL, so on a 2-core machine the workers' and the scheduler's loops took 10-12 % of a core
+# each, a sixth of the machine (measured per thread in /proc during a dx 0.015 sweep).
+LOCAL_CLUSTER_CONFIG = {
+    "distributed.scheduler.allowed-failures": 0,
+    "distributed.worker.profile.enabled": False,
+    "distributed.admin.tick.interval": "1s",
+    "distributed.admin.system-monitor.interval": "5s",
+}
+
+
 @dataclass
 class ClusterInfo:
     scheduler: str
@@ -112,8 +126,7 @@ def connect(scheduler: str | None, workers: int | None, n_runs: int):
         return
     cores = usable_cores()
     n = workers or max(1, min(n_runs, cores))
-    # a run that kills its worker (memory, a crash) fails once; it is not retried elsewhere
-    with dask.config.set({"distributed.scheduler.allowed-failures": 0}), _no_sigint():
+    with dask.config.set(LOCAL_CLUSTER_CONFIG), _no_sigint():
         cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
                                dashboard_address=None, silence_logs=logging.CRITICAL)
     try:
