@@ -227,3 +227,22 @@ def test_the_local_cluster_workers_run_without_dask_s_profiler():
         seen = list(client.run(settings).values())
     assert info.local and info.workers == 1
     assert seen == [(False, "1s")]
+
+
+def test_a_run_on_a_worker_writes_its_files_under_a_local_lock():
+    """Inside a worker xarray would take a cluster-wide lock for every variable of every
+    gauges.nc rewrite; the run's context gives it a process lock (local_file_locks)."""
+    from csph_cli.workflows.sweep import connect
+
+    def schedulers():
+        from xarray.backends.locks import get_dask_scheduler
+
+        from csph_cli.workflows.sweep import local_file_locks
+
+        plain = get_dask_scheduler()
+        with local_file_locks():
+            inside = get_dask_scheduler()
+        return plain, inside
+
+    with connect(None, 1, 1) as (client, _):
+        assert client.submit(schedulers, pure=False).result() == ("distributed", "threaded")

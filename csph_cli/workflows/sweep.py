@@ -43,6 +43,19 @@ def usable_cores() -> int:
 
 # ---------------------------------------------------------------- the task (runs on a worker)
 
+def local_file_locks():
+    """A context in which xarray writes a file under a lock of this process only.
+
+    In a Dask worker xarray takes a cluster-wide lock (a Semaphore held through the scheduler)
+    for every variable it writes, so each rewrite of a run's gauges.nc was some hundred round
+    trips: 13 % of a core in each worker's event loop and 17 % in the scheduler's during a dx
+    0.015 sweep on 2 cores (py-spy). A run writes only its own files, so a process lock is all
+    it needs; with the synchronous scheduler configured, xarray picks that one."""
+    import dask
+
+    return dask.config.set(scheduler="synchronous")
+
+
 def execute_run(name: str, case_data: dict, out_dir: str, threads: dict, topic: str,
                 resume: bool = False) -> dict:
     """One run in a Dask worker: numba threads for this worker, then run_case into out_dir
@@ -73,7 +86,8 @@ def execute_run(name: str, case_data: dict, out_dir: str, threads: dict, topic: 
     out = {"threads": n, "worker": address}
     try:
         case = case_from_dict(case_data, source=name)
-        result = run_case(case, out_dir=Path(out_dir), progress=False, resume=resume)
+        with local_file_locks():
+            result = run_case(case, out_dir=Path(out_dir), progress=False, resume=resume)
         out["summary"] = result.summary
     except Exception as exc:  # any failure of one run is reported, never raised
         out["error"] = f"{type(exc).__name__}: {exc}".replace("\n", " ")
@@ -87,9 +101,9 @@ def execute_run(name: str, case_data: dict, out_dir: str, threads: dict, topic: 
 # The local cluster's settings; its worker processes inherit them. A run that kills its worker
 # (memory, a crash) fails once and is not retried elsewhere. The rest quiets Dask's own
 # bookkeeping, which a sweep of hour-long runs does not need: its statistical profiler samples
-# the run's thread every 10 ms and its event loop ticks every 20 ms, and a numba kernel holds
-# the GIL, so on a 2-core machine the workers' and the scheduler's loops took 10-12 % of a core
-# each, a sixth of the machine (measured per thread in /proc during a dx 0.015 sweep).
+# the run's thread every 10 ms and its event loop ticks every 20 ms, beside numba kernels that
+# hold the GIL (a 15 s numba loop on a worker: the worker's other threads 0.76 -> 0.13 s of CPU,
+# the scheduler's process 0.63 -> 0.22 s). The larger cost was xarray's lock: local_file_locks.
 LOCAL_CLUSTER_CONFIG = {
     "distributed.scheduler.allowed-failures": 0,
     "distributed.worker.profile.enabled": False,
