@@ -76,6 +76,13 @@ def test_exact_standing_wave_gives_zero_error(tmp_path):
     assert m["standing_amplitude_wall_fit"]["value"] == pytest.approx(f["height"], rel=1e-3)
     assert m["incident_height_at_wall"]["value"] == pytest.approx(f["height"], rel=1e-3)
     assert m["wall_reflection"]["value"] == pytest.approx(1.0, abs=1e-3)
+    # linear theory of the same flume and window: not H (the window is not steady), and the
+    # run is judged against it as well
+    lin = m["standing_amplitude_wall_fit_linear_window"]["value"]
+    assert 0.9 * f["height"] < lin < 1.1 * f["height"]
+    vs = m["standing_amplitude_wall_fit_vs_linear_window"]
+    assert vs["reference"] == lin
+    assert vs["error_percent"] == pytest.approx(100 * (f["height"] / lin - 1), rel=1e-3)
     assert m["mean_level_offset"]["value"] == pytest.approx(-0.004, abs=1e-9)
     # the gauge at 0.40 m below still water sits at z = 0.25: linear theory 0.226 m/s
     lin = m["U_linear_theory_same_point"]["value"]

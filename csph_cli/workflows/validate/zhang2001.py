@@ -18,6 +18,7 @@ import yaml
 
 from ...analysis import standing as st
 from ...analysis import theory
+from ...analysis.flume_transient import flume_surface
 from ...analysis.wave_separation import split_row
 from ...case import CaseLoader, case_from_dict
 from ...case.presets import overlay
@@ -45,7 +46,8 @@ def flume_facts(data: dict) -> dict:
     length = theory.wavelength(period, d)
     return {"wall_x": wall_x, "paddle_x": wm["x"], "flume_length": wall_x - wm["x"],
             "depth": d, "period": period, "height": wm["height"],
-            "ramp": wm.get("ramp", 2 * period), "L": length}
+            "ramp": wm.get("ramp", 2 * period), "L": length, "kind": wm["type"],
+            "hinge_z": wm.get("hinge_z", 0.0)}
 
 
 def with_sph(data: dict, sph: dict | None) -> dict:
@@ -133,6 +135,15 @@ def analyse(gauges: xr.Dataset, f: dict) -> dict:
     row = (X >= 4.0 * dx) & (X <= length)
     a_inc, a_ref, fit_residual = split_row(t, eta[:, row], -X[row], omega, k, t_lo, t_hi)
     standing_wall = abs(a_inc + a_ref)
+    # the same split of linear theory's surface at the same gauges in the same window: the
+    # window is not steady (the ramp's overshoot behind its front, the paddle's re-reflection
+    # arriving), so even exact linear theory does not give H there
+    t_lin, eta_lin = flume_surface(f["flume_length"] - X[row], t_hi, kind=f["kind"],
+                                   height=height, period=period, depth=d, ramp=f["ramp"],
+                                   wall_x=f["flume_length"], hinge_z=f["hinge_z"],
+                                   dt=SAMPLE_EVERY)
+    l_inc, l_ref, _ = split_row(t_lin, eta_lin, -X[row], omega, k, t_lo, t_hi)
+    standing_wall_linear = abs(l_inc + l_ref)
     m = {
         "U_node_max": metric(float(umax[j]), U_EXPERIMENT, "m/s",
                              f"max abs(u) at x = L/4 from the wall, z = {z[j]:.2f} m "
@@ -166,6 +177,14 @@ def analyse(gauges: xr.Dataset, f: dict) -> dict:
                                           "the incident wave of that split, at the wall"),
         "wall_reflection": metric(abs(a_ref) / abs(a_inc), 1.0, "",
                                   "reflected over incident amplitude of that split"),
+        "standing_amplitude_wall_fit_linear_window": metric(
+            standing_wall_linear, height, "m", "the same split of linear theory's surface in "
+            "this flume and window (analysis.flume_transient: the ramp, dispersion, the wall "
+            f"and the paddle's re-reflection); its incident {2 * abs(l_inc) / height:.3f} H, "
+            f"reflection {abs(l_ref) / abs(l_inc):.3f}"),
+        "standing_amplitude_wall_fit_vs_linear_window": metric(
+            standing_wall, standing_wall_linear, "m", "csph's split against linear theory's "
+            "in the same window: what the solver loses"),
         "mean_level_offset": metric(float(np.nanmean(mean)), None, "m",
                                     "mean surface in the window minus the still level"),
     }

@@ -1,0 +1,55 @@
+"""Linear theory of a flume's start-up (analysis.flume_transient) against its steady limits."""
+
+import math
+
+import numpy as np
+import pytest
+
+from csph_cli.analysis import standing as st
+from csph_cli.analysis import theory
+from csph_cli.analysis.flume_transient import flume_surface, paddle_ramp
+
+T, D, H, RAMP = 1.4, 0.65, 0.09, 2.8
+OMEGA = 2 * math.pi / T
+
+
+def first_harmonic(t, eta, t_lo, t_hi):
+    win = (t >= t_lo) & (t <= t_hi)
+    _, amp, _ = st.harmonic_fit(t[win], eta[win], OMEGA)
+    return amp
+
+
+def test_the_ramp_is_the_paddles():
+    g = paddle_ramp(np.array([-1.0, 0.0, 1.4, 2.8, 5.0]), RAMP)
+    assert g == pytest.approx([0.0, 0.0, 0.5, 1.0, 1.0])
+
+
+def test_an_open_flume_settles_to_the_wavemakers_height():
+    """Long after the ramp's front has passed, Biesel's transfer gives exactly H."""
+    x = 3.0
+    t, eta = flume_surface([x], 40.0, kind="flap", height=H, period=T, depth=D, ramp=RAMP)
+    arrival = RAMP + x / theory.group_velocity(T, D)
+    amp = first_harmonic(t, eta, arrival + 15.0, 40.0)
+    assert 2 * amp[0] == pytest.approx(H, rel=5e-3)
+
+
+def test_nothing_arrives_before_the_fastest_wave():
+    """Linear water waves travel no faster than sqrt(g d): the gauge is still before that."""
+    x = 5.0
+    t, eta = flume_surface([x], 6.0, kind="flap", height=H, period=T, depth=D, ramp=RAMP)
+    early = t < 0.8 * x / math.sqrt(9.81 * D)
+    assert np.max(np.abs(eta[early, 0])) < 2e-3 * H
+
+
+def test_a_wall_makes_a_standing_wave_of_height_h_at_the_wall():
+    """With the wall's reflection alone (images=1), the steady field is eq. (19): antinode H
+    at the wall, a node L/4 out."""
+    wall = 5.4
+    L = theory.wavelength(T, D)
+    x = [wall, wall - L / 4, wall - L / 2]
+    t, eta = flume_surface(x, 40.0, kind="flap", height=H, period=T, depth=D, ramp=RAMP,
+                           wall_x=wall, images=1)
+    amp = first_harmonic(t, eta, 30.0, 40.0)
+    assert amp[0] == pytest.approx(H, rel=5e-3)
+    assert amp[1] < 0.02 * H
+    assert amp[2] == pytest.approx(H, rel=1e-2)
