@@ -7,7 +7,7 @@ import pytest
 
 from csph_cli.analysis import standing as st
 from csph_cli.analysis import theory
-from csph_cli.analysis.flume_transient import flume_surface, paddle_ramp
+from csph_cli.analysis.flume_transient import flume_surface, flume_velocity, paddle_ramp
 
 T, D, H, RAMP = 1.4, 0.65, 0.09, 2.8
 OMEGA = 2 * math.pi / T
@@ -53,3 +53,14 @@ def test_a_wall_makes_a_standing_wave_of_height_h_at_the_wall():
     assert amp[0] == pytest.approx(H, rel=5e-3)
     assert amp[1] < 0.02 * H
     assert amp[2] == pytest.approx(H, rel=1e-2)
+
+
+def test_the_standing_waves_velocity_is_linear_theorys_at_the_node_and_zero_at_the_wall():
+    wall, z = 5.4, 0.25
+    L = theory.wavelength(T, D)
+    t, u = flume_velocity([wall - L / 4, wall], z, 40.0, kind="flap", height=H, period=T,
+                          depth=D, ramp=RAMP, wall_x=wall, images=1)
+    amp = first_harmonic(t, u, 30.0, 40.0)
+    expected = float(theory.standing_wave_u_amplitude(L / 4, np.array([z]), H, T, D)[0])
+    assert amp[0] == pytest.approx(expected, rel=5e-3)
+    assert amp[1] < 1e-3 * expected

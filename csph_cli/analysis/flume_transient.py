@@ -32,18 +32,9 @@ def paddle_ramp(t: np.ndarray, t_ramp: float) -> np.ndarray:
                     1.0) * (t >= 0.0)
 
 
-def flume_surface(x, t_end: float, *, kind: str, height: float, period: float, depth: float,
-                  ramp: float, wall_x: float | None = None, hinge_z: float = 0.0,
-                  images: int = 6, dt: float | None = None, g: float = 9.81):
-    """Linear surface elevation at distances `x` (m) from the paddle's rest position, sampled
-    every dt from 0 to t_end: (t, eta[n_t, n_x]).
-
-    wall_x None: an open flume (the incident wave alone). Otherwise the flume is closed by a
-    vertical wall at wall_x, and `images` round trips of wall and paddle reflections are summed
-    (each round trip is 2 wall_x / c_g later, so 6 is exact up to t_end < 12 wall_x / c_g).
-    The paddle runs to t_end and is then switched off smoothly; the signal is padded to 8 t_end
-    so that no frequency wraps round within [0, t_end].
-    """
+def _source(t_end: float, kind: str, height: float, period: float, depth: float, ramp: float,
+            hinge_z: float, dt: float | None, g: float):
+    """The paddle's waves at the paddle, frequency by frequency: (times, omega, k, spectrum)."""
     omega0 = 2.0 * math.pi / period
     stroke = height / wavemaker_height_to_stroke(kind, period, depth, hinge_z, g)
     dt = dt or period / 50.0
@@ -61,20 +52,61 @@ def flume_surface(x, t_end: float, *, kind: str, height: float, period: float, d
         p = 2.0 * math.pi / omega[i]
         k[i] = wavenumber(p, depth, g)
         transfer[i] = wavemaker_height_to_stroke(kind, p, depth, hinge_z, g)
-    source = spectrum * transfer
+    return tt, omega, k, spectrum * transfer
+
+
+def _field(x, t_end: float, wall_x: float | None, images: int, waves, factor=None):
+    """Sum the incident wave and its images at each x; `factor` (per frequency) turns the
+    surface into another linear quantity, its sign flipped for the waves that travel -x."""
+    tt, omega, k, source = waves
+    n = tt.size
+    if factor is not None:
+        source = source * factor
 
     def travelled(distance: float) -> np.ndarray:
         return np.fft.irfft(source * np.exp(-1j * k * distance), n=n)
 
+    sign = 1.0 if factor is None else -1.0  # a velocity reverses with the direction
     x = np.atleast_1d(np.asarray(x, dtype=float))
     keep = tt <= t_end + 1e-9
-    eta = np.zeros((int(keep.sum()), x.size))
+    out = np.zeros((int(keep.sum()), x.size))
     for j, xj in enumerate(x):
         if wall_x is None:
-            eta[:, j] = travelled(xj)[keep]
+            out[:, j] = travelled(xj)[keep]
             continue
         total = np.zeros(n)
         for m in range(images):
-            total += travelled(2 * m * wall_x + xj) + travelled(2 * (m + 1) * wall_x - xj)
-        eta[:, j] = total[keep]
-    return tt[keep], eta
+            total += travelled(2 * m * wall_x + xj) + sign * travelled(2 * (m + 1) * wall_x - xj)
+        out[:, j] = total[keep]
+    return tt[keep], out
+
+
+def flume_surface(x, t_end: float, *, kind: str, height: float, period: float, depth: float,
+                  ramp: float, wall_x: float | None = None, hinge_z: float = 0.0,
+                  images: int = 6, dt: float | None = None, g: float = 9.81):
+    """Linear surface elevation at distances `x` (m) from the paddle's rest position, sampled
+    every dt from 0 to t_end: (t, eta[n_t, n_x]).
+
+    wall_x None: an open flume (the incident wave alone). Otherwise the flume is closed by a
+    vertical wall at wall_x, and `images` round trips of wall and paddle reflections are summed
+    (each round trip is 2 wall_x / c_g later, so 6 is exact up to t_end < 12 wall_x / c_g).
+    The paddle runs to t_end and is then switched off smoothly; the signal is padded to 8 t_end
+    so that no frequency wraps round within [0, t_end].
+    """
+    waves = _source(t_end, kind, height, period, depth, ramp, hinge_z, dt, g)
+    return _field(x, t_end, wall_x, images, waves)
+
+
+def flume_velocity(x, z: float, t_end: float, *, kind: str, height: float, period: float,
+                   depth: float, ramp: float, wall_x: float | None = None,
+                   hinge_z: float = 0.0, images: int = 6, dt: float | None = None,
+                   g: float = 9.81):
+    """Linear horizontal velocity at distances `x` from the paddle, height z above the bed:
+    each progressive component u = +- omega cosh(kz) / sinh(kd) eta (Dean & Dalrymple 1991,
+    sec. 4.3), the sign that of its direction. Arguments as flume_surface."""
+    waves = _source(t_end, kind, height, period, depth, ramp, hinge_z, dt, g)
+    _, omega, k, _ = waves
+    factor = np.zeros_like(omega)
+    ok = k > 0.0
+    factor[ok] = omega[ok] * np.cosh(k[ok] * z) / np.sinh(k[ok] * depth)
+    return _field(x, t_end, wall_x, images, waves, factor)

@@ -18,7 +18,7 @@ import yaml
 
 from ...analysis import standing as st
 from ...analysis import theory
-from ...analysis.flume_transient import flume_surface
+from ...analysis.flume_transient import flume_surface, flume_velocity
 from ...analysis.wave_separation import split_row
 from ...case import CaseLoader, case_from_dict
 from ...case.presets import overlay
@@ -144,6 +144,13 @@ def analyse(gauges: xr.Dataset, f: dict) -> dict:
                                    dt=SAMPLE_EVERY)
     l_inc, l_ref, _ = split_row(t_lin, eta_lin, -X[row], omega, k, t_lo, t_hi)
     standing_wall_linear = abs(l_inc + l_ref)
+    t_u, u_lin = flume_velocity([f["flume_length"] - 0.25 * length], float(z[j]), t_hi,
+                                kind=f["kind"], height=height, period=period, depth=d,
+                                ramp=f["ramp"], wall_x=f["flume_length"], hinge_z=f["hinge_z"],
+                                dt=SAMPLE_EVERY)
+    win_u = (t_u >= t_lo) & (t_u <= t_hi)
+    u_lin_max = float(np.max(np.abs(u_lin[win_u, 0])))
+    u_lin_first = float(st.harmonic_fit(t_u[win_u], u_lin[win_u], omega)[1][0])
     m = {
         "U_node_max": metric(float(umax[j]), U_EXPERIMENT, "m/s",
                              f"max abs(u) at x = L/4 from the wall, z = {z[j]:.2f} m "
@@ -151,6 +158,11 @@ def analyse(gauges: xr.Dataset, f: dict) -> dict:
         "U_node_first_harmonic": metric(float(uamp[j]), U_EXPERIMENT, "m/s",
                                         "amplitude of the period-T harmonic of u there"),
         "U_linear_theory_same_point": metric(float(u_linear[j]), U_EXPERIMENT, "m/s"),
+        "U_node_max_vs_linear_window": metric(
+            float(umax[j]), u_lin_max, "m/s", "against linear theory of the same flume and "
+            "window at that point (analysis.flume_transient)"),
+        "U_node_first_harmonic_vs_linear_window": metric(
+            float(uamp[j]), u_lin_first, "m/s", "the same, period-T harmonics"),
         # second order: the forcing of a standing wave by itself goes as cos^2 kx, sin^2 kx,
         # i.e. as 1 and cos 2kx, so phi_2 = A(z) cos 2kx sin 2wt (+ a function of t alone) and
         # u_2 = -2k A(z) sin 2kx sin 2wt, which vanishes at the node (2kx = pi)
