@@ -17,6 +17,7 @@ incident wave plus its images at 2nW +- x.
 """
 
 import math
+from functools import lru_cache
 
 import numpy as np
 
@@ -32,6 +33,7 @@ def paddle_ramp(t: np.ndarray, t_ramp: float) -> np.ndarray:
                     1.0) * (t >= 0.0)
 
 
+@lru_cache(maxsize=4)  # a report asks for the surface and the velocity of the same flume
 def _source(t_end: float, kind: str, height: float, period: float, depth: float, ramp: float,
             hinge_z: float, dt: float | None, g: float):
     """The paddle's waves at the paddle, frequency by frequency: (times, omega, k, spectrum)."""
@@ -55,9 +57,11 @@ def _source(t_end: float, kind: str, height: float, period: float, depth: float,
     return tt, omega, k, spectrum * transfer
 
 
-def _field(x, t_end: float, wall_x: float | None, images: int, waves, factor=None):
+def _field(x, t_end: float, wall_x: float | None, images: int, waves, factor=None,
+           reflected_sign: float = 1.0):
     """Sum the incident wave and its images at each x; `factor` (per frequency) turns the
-    surface into another linear quantity, its sign flipped for the waves that travel -x."""
+    surface into another linear quantity, `reflected_sign` its sign for the waves that
+    travel -x (-1 for a velocity)."""
     tt, omega, k, source = waves
     n = tt.size
     if factor is not None:
@@ -66,7 +70,6 @@ def _field(x, t_end: float, wall_x: float | None, images: int, waves, factor=Non
     def travelled(distance: float) -> np.ndarray:
         return np.fft.irfft(source * np.exp(-1j * k * distance), n=n)
 
-    sign = 1.0 if factor is None else -1.0  # a velocity reverses with the direction
     x = np.atleast_1d(np.asarray(x, dtype=float))
     keep = tt <= t_end + 1e-9
     out = np.zeros((int(keep.sum()), x.size))
@@ -76,7 +79,8 @@ def _field(x, t_end: float, wall_x: float | None, images: int, waves, factor=Non
             continue
         total = np.zeros(n)
         for m in range(images):
-            total += travelled(2 * m * wall_x + xj) + sign * travelled(2 * (m + 1) * wall_x - xj)
+            total += travelled(2 * m * wall_x + xj)
+            total += reflected_sign * travelled(2 * (m + 1) * wall_x - xj)
         out[:, j] = total[keep]
     return tt[keep], out
 
@@ -109,4 +113,4 @@ def flume_velocity(x, z: float, t_end: float, *, kind: str, height: float, perio
     factor = np.zeros_like(omega)
     ok = k > 0.0
     factor[ok] = omega[ok] * np.cosh(k[ok] * z) / np.sinh(k[ok] * depth)
-    return _field(x, t_end, wall_x, images, waves, factor)
+    return _field(x, t_end, wall_x, images, waves, factor, reflected_sign=-1.0)

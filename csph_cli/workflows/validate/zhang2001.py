@@ -138,16 +138,13 @@ def analyse(gauges: xr.Dataset, f: dict) -> dict:
     # the same split of linear theory's surface at the same gauges in the same window: the
     # window is not steady (the ramp's overshoot behind its front, the paddle's re-reflection
     # arriving), so even exact linear theory does not give H there
-    t_lin, eta_lin = flume_surface(f["flume_length"] - X[row], t_hi, kind=f["kind"],
-                                   height=height, period=period, depth=d, ramp=f["ramp"],
-                                   wall_x=f["flume_length"], hinge_z=f["hinge_z"],
-                                   dt=SAMPLE_EVERY)
+    flume = {"kind": f["kind"], "height": height, "period": period, "depth": d,
+             "ramp": f["ramp"], "wall_x": f["flume_length"], "hinge_z": f["hinge_z"],
+             "dt": SAMPLE_EVERY}
+    t_lin, eta_lin = flume_surface(f["flume_length"] - X[row], t_hi, **flume)
     l_inc, l_ref, _ = split_row(t_lin, eta_lin, -X[row], omega, k, t_lo, t_hi)
     standing_wall_linear = abs(l_inc + l_ref)
-    t_u, u_lin = flume_velocity([f["flume_length"] - 0.25 * length], float(z[j]), t_hi,
-                                kind=f["kind"], height=height, period=period, depth=d,
-                                ramp=f["ramp"], wall_x=f["flume_length"], hinge_z=f["hinge_z"],
-                                dt=SAMPLE_EVERY)
+    t_u, u_lin = flume_velocity([f["flume_length"] - 0.25 * length], float(z[j]), t_hi, **flume)
     win_u = (t_u >= t_lo) & (t_u <= t_hi)
     u_lin_max = float(np.max(np.abs(u_lin[win_u, 0])))
     u_lin_first = float(st.harmonic_fit(t_u[win_u], u_lin[win_u], omega)[1][0])
