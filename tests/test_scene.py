@@ -9,7 +9,6 @@ least GAP = 0.9 dx from every boundary line, in front of the paddle and outside 
 from __future__ import annotations
 
 import math
-import time
 
 import numpy as np
 import pytest
@@ -266,10 +265,17 @@ def test_wavemaker_behind_toe():
     one_line_error(flume_case("vertical", wm_x=TOE), "geometry.wavemaker.x")
 
 
-def test_too_many_lattice_nodes_fails_fast():
-    t0 = time.perf_counter()
+def test_too_many_lattice_nodes_fails_fast(monkeypatch):
+    """The node count is checked before any particle is laid out (not timed: a shared machine's
+    clock is noise), so a too-fine spacing fails at once instead of filling memory first."""
+    from csph_cli.scene import layout
+
+    def never(*args, **kwargs):
+        raise AssertionError("particles laid out before the node count was checked")
+
+    monkeypatch.setattr(layout, "_fixed_particles", never)
+    monkeypatch.setattr(layout, "_wet_lattice", never)
     msg = one_line_error(flume_case("2:1", spacing=1e-4), "fluid.spacing")
-    assert time.perf_counter() - t0 < 1.0
     assert "5e+07" in msg
 
 

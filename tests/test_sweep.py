@@ -108,7 +108,10 @@ def test_a_stopped_run_goes_on_from_its_checkpoint(tanks):
     assert resumed["resumed_from_t"] == pytest.approx(0.04, abs=2e-3)
     assert resumed["status"] == "ok" and resumed["steps"] == fresh["steps"]
     assert resumed["t_end"] == fresh["t_end"]
-    assert 0 < resumed["wall_time_s"] < fresh["wall_time_s"]
+    # the work done, not the wall time (timing on a shared machine is noise): a resumed run
+    # steps only from its checkpoint on
+    assert fresh["steps_run"] == fresh["steps"]
+    assert 0 < resumed["steps_run"] < fresh["steps_run"]
     meta = json.loads((tanks / "runs" / "ck" / "sweep.json").read_text())
     assert meta["runs"][0]["resumed"] is True
 

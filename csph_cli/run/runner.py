@@ -182,6 +182,7 @@ def run_case(case: Case, out_dir: Path | None = None, progress: bool = True,
     summary = {
         "case": case.name, "csph_version": __version__, "n_fluid": model.n_fluid,
         "n_boundary": model.n_boundary, "n_retired": model.n_retired, "steps": model.step,
+        "steps_run": model.step - step0,  # this invocation's: fewer than steps after a resume
         "t_end": model.t, "wall_time_s": sim.wall_time,
         "particle_steps_per_s": particles / sim.wall_time if sim.wall_time > 0 else 0.0,
         "dt_min_s": model.dt_smallest if model.step else None,
