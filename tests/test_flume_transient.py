@@ -64,3 +64,16 @@ def test_the_standing_waves_velocity_is_linear_theorys_at_the_node_and_zero_at_t
     expected = float(theory.standing_wave_u_amplitude(L / 4, np.array([z]), H, T, D)[0])
     assert amp[0] == pytest.approx(expected, rel=5e-3)
     assert amp[1] < 1e-3 * expected
+
+
+def test_a_far_wall_changes_nothing_before_its_reflection_can_arrive():
+    """Six round trips in a long flume travel further than 8 t_end of signal: the padding must
+    follow the images, or a late image wraps round into the window (it did, by 50 % of H)."""
+    wall, x, t_end = 12.0, 1.0, 12.4
+    t, open_eta = flume_surface([x], t_end, kind="flap", height=H, period=T, depth=D,
+                                ramp=RAMP)
+    _, closed = flume_surface([x], t_end, kind="flap", height=H, period=T, depth=D, ramp=RAMP,
+                              wall_x=wall)
+    first_back = (2 * wall - x) / math.sqrt(9.81 * D)  # no linear wave is faster
+    early = t < first_back
+    assert np.max(np.abs(closed[early, 0] - open_eta[early, 0])) < 2e-3 * H

@@ -259,3 +259,24 @@ def test_ablation_report_keeps_the_rows_measured_before(tmp_path):
     table = run_ablation(tmp_path, rows=["symplectic"], echo=lambda *_: None)
     assert [r[0] for r in table] == ["dynamic", "symplectic"]
     assert "| dynamic |" in (tmp_path / "ablation.md").read_text()
+
+
+def test_linear_window_reference_is_the_ramped_flaps_transient():
+    """Linear theory measured in the validation's own windows: near the target at 1 m, not
+    flat over 1-7 m (the ramp's overshoot and the wall's forerunner), and a solver that
+    matched it would lose nothing against it while an e^(-alpha x) decay shows as alpha."""
+    linear = pr.linear_window(pr.end_time())
+    h1 = next(r["H"] for r in linear["gauges"] if r["x"] == 1.0)
+    assert h1 == pytest.approx(pr.HEIGHT, rel=0.01)
+    assert abs(linear["decay"]["loss_percent_per_m"]) > 0.1
+    same = pr.vs_linear_window(linear, linear)
+    assert same["decay"]["slope"] == pytest.approx(0.0, abs=1e-12)
+    alpha = 0.01
+    decayed = {"gauges": [dict(r, H=r["H"] * math.exp(-alpha * r["x"]))
+                          for r in linear["gauges"]]}
+    rel = pr.vs_linear_window(decayed, linear)
+    assert rel["decay"]["slope"] == pytest.approx(-alpha, rel=1e-9)
+    m = pr.metrics_of(decayed | {"decay": linear["decay"], "phase": linear["phase"]}, linear)
+    assert m["height_loss_per_metre_vs_linear_window"]["value"] == pytest.approx(
+        100 * (1 - math.exp(-alpha)))
+    assert m["H_at_1m_over_linear_window"]["value"] == pytest.approx(math.exp(-alpha))

@@ -57,11 +57,15 @@ def _source(t_end: float, kind: str, height: float, period: float, depth: float,
     return tt, omega, k, spectrum * transfer
 
 
-def _field(x, t_end: float, wall_x: float | None, images: int, waves, factor=None,
-           reflected_sign: float = 1.0):
+def _field(x, t_end: float, wall_x: float | None, images: int, waves, reach: float,
+           factor=None, reflected_sign: float = 1.0):
     """Sum the incident wave and its images at each x; `factor` (per frequency) turns the
     surface into another linear quantity, `reflected_sign` its sign for the waves that
-    travel -x (-1 for a velocity)."""
+    travel -x (-1 for a velocity).
+
+    An image further than `reach` (sqrt(g d) t_end: no linear wave is faster) cannot arrive
+    by t_end and is left out: summed, its slow high-frequency tail would wrap round the
+    FFT's period into the window (by 2 % of H at 1 m in a 12 m flume)."""
     tt, omega, k, source = waves
     n = tt.size
     if factor is not None:
@@ -77,10 +81,13 @@ def _field(x, t_end: float, wall_x: float | None, images: int, waves, factor=Non
         if wall_x is None:
             out[:, j] = travelled(xj)[keep]
             continue
-        total = np.zeros(n)
+        total = travelled(xj)
         for m in range(images):
-            total += travelled(2 * m * wall_x + xj)
-            total += reflected_sign * travelled(2 * (m + 1) * wall_x - xj)
+            reflected, again = 2 * (m + 1) * wall_x - xj, 2 * (m + 1) * wall_x + xj
+            if reflected <= reach:
+                total += reflected_sign * travelled(reflected)
+            if again <= reach and m + 1 < images:
+                total += travelled(again)
         out[:, j] = total[keep]
     return tt[keep], out
 
@@ -98,7 +105,7 @@ def flume_surface(x, t_end: float, *, kind: str, height: float, period: float, d
     so that no frequency wraps round within [0, t_end].
     """
     waves = _source(t_end, kind, height, period, depth, ramp, hinge_z, dt, g)
-    return _field(x, t_end, wall_x, images, waves)
+    return _field(x, t_end, wall_x, images, waves, math.sqrt(g * depth) * t_end)
 
 
 def flume_velocity(x, z: float, t_end: float, *, kind: str, height: float, period: float,
@@ -113,4 +120,5 @@ def flume_velocity(x, z: float, t_end: float, *, kind: str, height: float, perio
     factor = np.zeros_like(omega)
     ok = k > 0.0
     factor[ok] = omega[ok] * np.cosh(k[ok] * z) / np.sinh(k[ok] * depth)
-    return _field(x, t_end, wall_x, images, waves, factor, reflected_sign=-1.0)
+    return _field(x, t_end, wall_x, images, waves, math.sqrt(g * depth) * t_end, factor,
+                  reflected_sign=-1.0)

@@ -17,6 +17,7 @@ import xarray as xr
 
 from ...analysis import standing as st
 from ...analysis import theory
+from ...analysis.flume_transient import flume_surface
 from ...case import case_from_dict
 from ...output import write_json, write_text
 from ...output.report import figure, markdown_table, metric, save, text_table
@@ -134,6 +135,30 @@ def measure(gauges: xr.Dataset) -> dict:
             "phase": phase_speed_fit(xs[fit], phases[fit], omega), "t_end": t_end}
 
 
+def linear_window(t_end: float) -> dict:
+    """The same measurement of linear theory's surface: the ramped flap's waves in this flume,
+    the wall's reflection and the paddle's re-reflection included (analysis.flume_transient),
+    sampled as the gauges are and measured in the same windows. The windows are not a steady
+    state even there: behind the ramp's front the train overshoots, and the dispersive
+    forerunner of the wall's reflection reaches the far gauges before (2W - x)/c_g, so linear
+    theory's heights there are not the target, and their trend over 1-7 m is not zero."""
+    t, eta = flume_surface(GAUGE_X, t_end, kind="flap", height=HEIGHT, period=PERIOD,
+                           depth=DEPTH, ramp=RAMP, wall_x=FLUME, dt=SAMPLE_EVERY)
+    ds = xr.Dataset({gauge_name(x): ("time", eta[:, j]) for j, x in enumerate(GAUGE_X)},
+                    coords={"time": t})
+    return measure(ds)
+
+
+def vs_linear_window(result: dict, linear: dict) -> dict:
+    """csph's heights over linear theory's at each gauge, and the trend of that ratio over the
+    fit range: the loss the solver adds to what the window itself does."""
+    xs = np.array([r["x"] for r in result["gauges"]])
+    ratio = (np.array([r["H"] for r in result["gauges"]])
+             / np.array([r["H"] for r in linear["gauges"]]))
+    fit = (xs >= FIT_RANGE[0] - 1e-9) & (xs <= FIT_RANGE[1] + 1e-9)
+    return {"ratio": ratio, "decay": decay_fit(xs[fit], ratio[fit])}
+
+
 def with_error(m: dict) -> dict:
     """metric() plus the plain difference, the error of metrics whose reference is zero."""
     v, ref = m["value"], m["reference"]
@@ -142,7 +167,7 @@ def with_error(m: dict) -> dict:
     return m
 
 
-def metrics_of(result: dict) -> dict:
+def metrics_of(result: dict, linear: dict | None = None) -> dict:
     rows = {r["x"]: r for r in result["gauges"]}
     h1 = rows[FIT_RANGE[0]]["H"]
     h7 = rows[FIT_RANGE[1]]["H"]
@@ -164,10 +189,22 @@ def metrics_of(result: dict) -> dict:
         "wavelength": metric(p["wavelength"], theory.wavelength(PERIOD, DEPTH), "m",
                              "2 pi / k of the same fit; linear dispersion"),
     }
+    if linear is not None:
+        rel = vs_linear_window(result, linear)
+        lin1 = next(r["H"] for r in linear["gauges"] if r["x"] == FIT_RANGE[0])
+        m["H_at_1m_over_linear_window"] = metric(
+            h1 / lin1, 1.0, "", f"over linear theory's {lin1:.5f} m in the same window "
+            "(the ramped flap's transient, analysis.flume_transient)")
+        m["linear_window_loss_per_metre"] = metric(
+            linear["decay"]["loss_percent_per_m"], 0.0, "% per m",
+            "linear theory's own trend over the same windows (negative: it grows)")
+        m["height_loss_per_metre_vs_linear_window"] = metric(
+            rel["decay"]["loss_percent_per_m"], 0.0, "% per m",
+            f"the same fit of ln(H / H_linear) over {lo:g}-{hi:g} m: the solver's own loss")
     return {k: with_error(v) for k, v in m.items()}
 
 
-def figures(result: dict, gauges: xr.Dataset, out: Path) -> list[str]:
+def figures(result: dict, gauges: xr.Dataset, out: Path, linear: dict) -> list[str]:
     rows = result["gauges"]
     xs = np.array([r["x"] for r in rows])
     hs = np.array([r["H"] for r in rows])
@@ -175,6 +212,8 @@ def figures(result: dict, gauges: xr.Dataset, out: Path) -> list[str]:
     fig, axes = figure(2, 1, figsize=(8, 6.5), sharex=True)
     ax = axes[0]
     ax.plot(xs, hs, "o", label="csph: first-harmonic height in each gauge's window")
+    ax.plot(xs, [r["H"] for r in linear["gauges"]], "k.-", lw=0.8,
+            label="linear theory of the same ramped flap, same windows")
     xf = np.linspace(*FIT_RANGE, 50)
     if math.isfinite(d["slope"]):
         ax.plot(xf, d["H0"] * np.exp(d["slope"] * xf), "r-",
@@ -210,13 +249,14 @@ def figures(result: dict, gauges: xr.Dataset, out: Path) -> list[str]:
     return ["heights.png", "gauges.png"]
 
 
-def gauge_rows(result: dict) -> list[list]:
+def gauge_rows(result: dict, linear: dict) -> list[list]:
     return [[r["x"], r["t_lo"] if r["periods"] else None, r["t_hi"] if r["periods"] else None,
-             r["periods"], r["H"], r["H"] / HEIGHT, r["phase"]] for r in result["gauges"]]
+             r["periods"], r["H"], r["H"] / HEIGHT, lin["H"], r["H"] / lin["H"], r["phase"]]
+            for r, lin in zip(result["gauges"], linear["gauges"], strict=True)]
 
 
 GAUGE_HEADER = ["x (m)", "window from (s)", "to (s)", "periods", "H (m)", "H / target",
-                "phase (rad)"]
+                "linear theory's H in the window (m)", "H / linear", "phase (rad)"]
 METRIC_HEADER = ["metric", "csph", "reference", "error", "error %", "note"]
 
 
@@ -239,21 +279,23 @@ def write_report(out: Path, summary: dict, sph, echo=print) -> dict:
     with xr.open_dataset(out / "run" / "gauges.nc") as ds:
         gauges = ds.load()
     result = measure(gauges)
-    m = metrics_of(result)
-    files = figures(result, gauges, out)
+    linear = linear_window(result["t_end"])
+    m = metrics_of(result, linear)
+    files = figures(result, gauges, out, linear)
     data = {"case": "propagation", "spacing": summary["spacing"], **sph.record(),
             "run": {k: summary[k] for k in ("status", "n_fluid", "n_boundary", "steps", "t_end",
                                             "wall_time_s", "particle_steps_per_s", "threads")},
             "diagnosis": summary.get("diagnosis"), "fit_range_m": list(FIT_RANGE),
-            "gauges": result["gauges"], "metrics": m, "figures": files}
+            "gauges": result["gauges"], "linear_window_gauges": linear["gauges"],
+            "metrics": m, "figures": files}
     write_json(out / "validation.json", data)
-    write_text(out / "report.md", report_text(data, result))
-    echo(text_table(GAUGE_HEADER, gauge_rows(result)))
+    write_text(out / "report.md", report_text(data, result, linear))
+    echo(text_table(GAUGE_HEADER, gauge_rows(result, linear)))
     echo(text_table(METRIC_HEADER, metric_rows(m)))
     return data
 
 
-def report_text(data: dict, result: dict) -> str:
+def report_text(data: dict, result: dict, linear: dict) -> str:
     r = data["run"]
     cg = theory.group_velocity(PERIOD, DEPTH)
     lo1, hi1, n1 = gauge_window(FIT_RANGE[0], result["t_end"])
@@ -279,7 +321,10 @@ def report_text(data: dict, result: dict) -> str:
         markdown_table(METRIC_HEADER, metric_rows(data["metrics"])), "",
         "H is twice the amplitude of the period-T harmonic fitted by least squares "
         "(`analysis.standing.harmonic_fit`); the loss per metre is the trend of the fit, not the "
-        "change between two gauges.", "",
+        "change between two gauges. The `_linear_window` rows measure linear theory's surface "
+        "of the same ramped flap in the same flume (its wall's reflection included) in the same "
+        "windows: the windows are not a steady state, and linear theory's heights in them "
+        "are the fair reference for what the solver loses.", "",
         "## Gauges", "",
-        markdown_table(GAUGE_HEADER, gauge_rows(result)), "",
+        markdown_table(GAUGE_HEADER, gauge_rows(result, linear)), "",
         "![heights and phase](heights.png)", "", "![gauges](gauges.png)", ""])
