@@ -335,3 +335,38 @@ def test_a_repeated_wall_point_is_no_segment():
     assert np.isfinite(scenes[1].fixed).all()
     np.testing.assert_array_equal(scenes[0].fixed, scenes[1].fixed)
     np.testing.assert_array_equal(scenes[0].fluid_x, scenes[1].fluid_x)
+
+
+def test_jitter_moves_particles_off_the_lattice_within_bounds():
+    """fluid.jitter: every particle within jitter dx of its node in x and z, none closer than
+    the start gap to a line, the count and the still level's rows unchanged, and the same
+    offsets every time (a fixed seed)."""
+    from csph_cli.scene.layout import GAP
+
+    dx, j = 0.02, 0.2
+    base = build_scene(flume_case("2:1", spacing=dx))
+    data = flume_case("2:1", spacing=dx).model_dump(mode="json")
+    data["fluid"]["jitter"] = j
+    shaken = build_scene(case_from_dict(data))
+    again = build_scene(case_from_dict(data))
+    assert shaken.fluid_x.size == base.fluid_x.size
+    ddx, ddz = shaken.fluid_x - base.fluid_x, shaken.fluid_z - base.fluid_z
+    bound = j * dx * (1 + 1e-12)
+    assert np.max(np.abs(ddx)) <= bound and np.max(np.abs(ddz)) <= bound
+    assert np.mean(np.hypot(ddx, ddz) > 0) > 0.8  # most moved; the rest held by a line
+    assert np.all(shaken.fluid_z <= shaken.fluid_surface - 0.5 * dx + 1e-9)
+    assert np.array_equal(shaken.fluid_x, again.fluid_x)
+    segs = np.array([[-0.1, 0.0, BACK, 0.0]])
+    near_bed = shaken.fluid_x > 0.1
+    assert np.min(seg_distance(shaken.fluid_x[near_bed], shaken.fluid_z[near_bed], segs)) \
+        >= GAP * dx - 1e-12
+
+
+def test_jitter_beyond_a_quarter_spacing_is_refused():
+    from csph_cli.case import CaseError
+
+    data = flume_case("2:1").model_dump(mode="json")
+    data["fluid"]["jitter"] = 0.3
+    with pytest.raises(CaseError) as err:
+        case_from_dict(data)
+    assert "fluid.jitter" in str(err.value) and "\n" not in str(err.value)

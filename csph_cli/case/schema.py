@@ -71,6 +71,9 @@ class Fluid(_Model):
     depth: Pos | None = None
     blocks: list[Block] = []
     density: Pos = 1000.0
+    # each particle moved off its lattice node by up to this fraction of dx in x and z (a fixed
+    # seed, so runs repeat): a diagnostic against effects of the square start lattice
+    jitter: Annotated[float, Strict(), Field(ge=0, le=0.25)] = 0.0
 
     @model_validator(mode="after")
     def _has_water(self) -> Fluid:

@@ -121,6 +121,9 @@ def build_scene(case: Case) -> Scene:
     if fx.size == 0:
         raise SceneError("fluid: no fluid particle fits inside the walls (check fluid.depth / "
                          "fluid.blocks against geometry.walls; walls must rise above the water)")
+    if case.fluid.jitter > 0.0:
+        fx, fz = _jittered(fx, fz, surf, case.fluid.jitter * dx,
+                           np.concatenate([segments, paddle_seg]), bw_poly, dx)
 
     boundary_rows = {}
     if case.sph.boundary != "lennard_jones":
@@ -174,6 +177,20 @@ def _fixed_particles(wall_segs, bw_segs, bw_poly, paddle_seg, dx) -> np.ndarray:
     walls = walls[keep & ~(inside & ~near_outline)]
     walls = geo.drop_close(walls, 0.5 * dx, keep=face)
     return np.concatenate([face, walls])
+
+
+def _jittered(fx, fz, surface, amplitude, cut, bw_poly, dx, seed=20101):
+    """Each node moved by a uniform offset of up to `amplitude` in x and z, where the moved
+    particle still keeps GAP dx from every boundary line, stays out of the breakwater and
+    below its free surface less half a spacing; elsewhere it stays on its node."""
+    rng = np.random.default_rng(seed)
+    jx = fx + rng.uniform(-amplitude, amplitude, fx.size)
+    jz = fz + rng.uniform(-amplitude, amplitude, fz.size)
+    ok = geo.distance_to_segments(jx, jz, cut) >= GAP * dx
+    ok &= jz <= surface - 0.5 * dx + 1e-9 * dx
+    if bw_poly is not None:
+        ok &= ~geo.inside_polygon(jx, jz, bw_poly)
+    return np.where(ok, jx, fx), np.where(ok, jz, fz)
 
 
 def _wet_lattice(case, segments, paddle_seg, bw_poly, dx, still, lows):
