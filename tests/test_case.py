@@ -297,7 +297,7 @@ def test_overrides_apply(tmp_path):
 def test_override_errors(tmp_path):
     msg = file_error(tmp_path, MINIMAL, overrides={"fluid.spacingg": 0.04})
     assert msg.endswith(": override fluid.spacingg: unknown key; allowed: spacing, depth, "
-                        "blocks, density")
+                        "blocks, density, jitter")
     msg = file_error(tmp_path, MINIMAL, overrides={"fluid.spacing": "fine"})
     assert msg.endswith(": fluid.spacing: must be a number (got 'fine')")
 
