@@ -67,8 +67,10 @@ def test_the_standing_waves_velocity_is_linear_theorys_at_the_node_and_zero_at_t
 
 
 def test_a_far_wall_changes_nothing_before_its_reflection_can_arrive():
-    """Six round trips in a long flume travel further than 8 t_end of signal: the padding must
-    follow the images, or a late image wraps round into the window (it did, by 50 % of H)."""
+    """In a long flume the later images travel further than the FFT's signal is long: summed,
+    their slow tail wrapped round into the window (2 % of H at 1 m). Images that cannot arrive
+    by t_end are left out, so before the first reflection can arrive the closed flume is the
+    open one."""
     wall, x, t_end = 12.0, 1.0, 12.4
     t, open_eta = flume_surface([x], t_end, kind="flap", height=H, period=T, depth=D,
                                 ramp=RAMP)

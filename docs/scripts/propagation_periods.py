@@ -10,7 +10,6 @@ import sys
 
 import xarray as xr
 
-from csph_cli.analysis.flume_transient import flume_surface
 from csph_cli.workflows.validate import propagation as P
 
 
@@ -19,18 +18,18 @@ def main() -> None:
     with xr.open_dataset(f"{out}/run/gauges.nc") as ds:
         gauges = ds.load()
     t = gauges["time"].values
-    t_lin, eta_lin = flume_surface(P.GAUGE_X, float(t[-1]), kind="flap", height=height,
-                                   period=P.PERIOD, depth=P.DEPTH, ramp=P.RAMP,
-                                   wall_x=P.FLUME, dt=P.SAMPLE_EVERY)
+    P.HEIGHT = height  # the height the run's stroke was set for
+    linear = P.linear_gauges(float(t[-1]))
+    t_lin = linear["time"].values
     omega = 2 * math.pi / P.PERIOD
     for x in (1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0):
         lo, _, n = P.gauge_window(x, float(t[-1]))
-        j = list(P.GAUGE_X).index(x)
+        name = P.gauge_name(x)
         cells = []
         for p in range(n):
             window = (lo + p * P.PERIOD, lo + (p + 1) * P.PERIOD)
-            a, _ = P.harmonic_at(t, gauges[P.gauge_name(x)].values, window, omega)
-            b, _ = P.harmonic_at(t_lin, eta_lin[:, j], window, omega)
+            a, _ = P.harmonic_at(t, gauges[name].values, window, omega)
+            b, _ = P.harmonic_at(t_lin, linear[name].values, window, omega)
             cells.append(f"{window[0]:5.1f} s: {a / b:.3f}")
         print(f"x {x:g} m  " + "  ".join(cells))
 

@@ -135,28 +135,33 @@ def measure(gauges: xr.Dataset) -> dict:
             "phase": phase_speed_fit(xs[fit], phases[fit], omega), "t_end": t_end}
 
 
-def linear_window(t_end: float) -> dict:
-    """The same measurement of linear theory's surface: the ramped flap's waves in this flume,
-    the wall's reflection and the paddle's re-reflection included (analysis.flume_transient),
-    sampled as the gauges are and measured in the same windows. The windows are not a steady
-    state even there: behind the ramp's front the train overshoots, and the dispersive
-    forerunner of the wall's reflection reaches the far gauges before (2W - x)/c_g, so linear
-    theory's heights there are not the target, and their trend over 1-7 m is not zero."""
+def linear_gauges(t_end: float) -> xr.Dataset:
+    """Linear theory's surface at the gauges, named and sampled as the run's: the ramped
+    flap's waves in this flume, the wall's reflection and the paddle's re-reflection included
+    (analysis.flume_transient)."""
     t, eta = flume_surface(GAUGE_X, t_end, kind="flap", height=HEIGHT, period=PERIOD,
                            depth=DEPTH, ramp=RAMP, wall_x=FLUME, dt=SAMPLE_EVERY)
-    ds = xr.Dataset({gauge_name(x): ("time", eta[:, j]) for j, x in enumerate(GAUGE_X)},
-                    coords={"time": t})
-    return measure(ds)
+    return xr.Dataset({gauge_name(x): ("time", eta[:, j]) for j, x in enumerate(GAUGE_X)},
+                      coords={"time": t})
+
+
+def linear_window(t_end: float) -> dict:
+    """The same measurement of linear theory's surface (linear_gauges) in the same windows.
+    The windows are not a steady state even there: behind the ramp's front the train
+    overshoots, and the dispersive forerunner of the wall's reflection reaches the far gauges
+    before (2W - x)/c_g, so linear theory's heights there are not the target, and their trend
+    over 1-7 m is not zero."""
+    return measure(linear_gauges(t_end))
 
 
 def vs_linear_window(result: dict, linear: dict) -> dict:
-    """csph's heights over linear theory's at each gauge, and the trend of that ratio over the
-    fit range: the loss the solver adds to what the window itself does."""
+    """The trend over the fit range of csph's heights over linear theory's, gauge by gauge:
+    the loss the solver adds to what the window itself does."""
     xs = np.array([r["x"] for r in result["gauges"]])
     ratio = (np.array([r["H"] for r in result["gauges"]])
              / np.array([r["H"] for r in linear["gauges"]]))
     fit = (xs >= FIT_RANGE[0] - 1e-9) & (xs <= FIT_RANGE[1] + 1e-9)
-    return {"ratio": ratio, "decay": decay_fit(xs[fit], ratio[fit])}
+    return {"decay": decay_fit(xs[fit], ratio[fit])}
 
 
 def with_error(m: dict) -> dict:
