@@ -6,7 +6,7 @@ import yaml
 from conftest import flume_dict, tank_dict
 
 from csph_cli.case import case_from_dict
-from csph_cli.model.state import FLUID, ID, KIND, RETIRED, W, Z
+from csph_cli.model.state import FLUID, ID, KIND, RETIRED, W, X, Z
 from csph_cli.run.assemble import build_model
 from csph_cli.run.callbacks import EnergyMonitor, StabilityWatch
 from csph_cli.run.runner import run_case
@@ -101,6 +101,33 @@ def test_fluid_out_of_the_domain_is_sorted_by_its_path():
     assert s["n_leaked"] == 0
     watch(sim)  # counted once
     assert watch.summary()["n_escaped"] == 1 and watch.summary()["n_overtopped"] == 1
+
+
+def test_fluid_out_of_the_box_behind_the_paddle_is_a_leak():
+    """Through the flap and out of the domain between two looks: a leak at the paddle (lost),
+    not overtopping; out behind it from above its top: overtopping the paddle (not lost)."""
+    data = flume_dict(spacing=0.05, end=0.02)
+    data["geometry"]["wavemaker"]["top_z"] = 0.8
+    case, scene, model = _setup(data)
+    watch = StabilityWatch(model, scene.segments)
+    sim = Simulation(model, 0.02, [watch])
+    sim.run()
+    S = model.S
+    fluid = np.flatnonzero(S[KIND] == FLUID)
+    near = fluid[np.argsort(S[X, fluid])[:2]]  # two of the fluid nearest the flap
+    through, over = near
+    xmin = scene.box[0]
+    S[X, through], S[Z, through] = xmin - 0.05, 0.3  # behind the flap, below its top
+    S[Z, over] = 0.85  # it was last seen above the paddle's top ...
+    watch.prev_z[int(S[ID, over])] = 0.85
+    S[X, over] = xmin - 0.05  # ... and came down behind it
+    S[KIND, [through, over]] = RETIRED  # as the compiled loop retires fluid leaving the box
+    watch(sim)
+    s = watch.summary()
+    assert int(S[ID, through]) in watch.leaked_ids and s["n_leaked"] == 1
+    assert s["n_overtopped"] == 1 and s["n_escaped"] == 0
+    watch(sim)  # counted once
+    assert watch.summary()["n_leaked"] == 1 and watch.summary()["n_overtopped"] == 1
 
 
 def test_a_run_that_loses_fluid_is_not_ok(tmp_path):

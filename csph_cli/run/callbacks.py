@@ -366,8 +366,9 @@ class StabilityWatch:
     """After every chunk: fluid that crossed a wall line or got behind the paddle is retired and
     counted (a leak), and the time-step and density statistics of the run are kept. Fluid the
     compiled loop retired for leaving the domain is sorted by its path since the last look:
-    through a wall line (escaped, lost like a leak) or not (over a wall top or off an open end:
-    overtopping, which the case allows).
+    through a wall line (escaped, lost like a leak), out behind the paddle from below its top
+    (a leak: it went through the paddle between two looks), or neither (over a wall top, the
+    paddle's top or off an open end: overtopping, which the case allows).
 
     Wall lines within the paddle's swept region (a tank wall drawn up the paddle's rest line)
     are no walls while the paddle stands there: fluid crossing them follows the paddle."""
@@ -435,8 +436,17 @@ class StabilityWatch:
                    | (z > prm[pm.ZMAX]))
         through = outside & crosses_segments(self.prev_x[ids], self.prev_z[ids], x, z,
                                              self.segments)
+        # through the paddle and out of the box behind it within one chunk: a leak, as if
+        # the watch had seen it behind the line; over the paddle's top it is overtopping
+        at_paddle = outside & ~through
+        if self.paddle is not None:
+            at_paddle &= (self.paddle.behind(x, z, self.model.t)
+                          & (self.prev_z[ids] <= self.paddle.top))
+        else:
+            at_paddle[:] = False
         self.escaped_ids += ids[through].tolist()
-        self.n_overtopped += int(np.count_nonzero(outside & ~through))
+        self.leaked_ids += ids[at_paddle].tolist()
+        self.n_overtopped += int(np.count_nonzero(outside & ~through & ~at_paddle))
         self.in_play[ids] = False
 
     def finalize(self, sim) -> None:
