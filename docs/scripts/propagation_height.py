@@ -2,7 +2,7 @@
 and optionally the fluid started off its square lattice (`fluid.jitter`).
 
 A validation fixes its scene, so this is not a `csph validate` option: it runs the same 12 m
-flume, windows and report (linear theory of the same windows included) with HEIGHT changed.
+flume, windows and report (linear theory of the same windows included) for another height.
 Used in docs/fidelity.md (section 1, "Against linear theory of the same windows") to ask
 whether the loss is linear in the wave: run from the repository root,
 
@@ -20,15 +20,14 @@ from csph_cli.workflows.validate import propagation
 def main() -> None:
     height, spacing, out = float(sys.argv[1]), float(sys.argv[2]), Path(sys.argv[3])
     jitter = float(sys.argv[4]) if len(sys.argv) > 4 else 0.0
-    propagation.HEIGHT = height  # read when the case is built and when it is measured
     out.mkdir(parents=True, exist_ok=True)
-    data = propagation.validation_case(spacing, out, sph={"scheme": "modern"}).model_dump(
-        mode="json")
+    data = propagation.validation_case(spacing, out, sph={"scheme": "modern"},
+                                       height=height).model_dump(mode="json")
     data["fluid"]["jitter"] = jitter
     data["sph"] = {"scheme": "modern"}  # the preset itself, not its resolved keys as departures
     case = case_from_dict(data, source="docs/scripts/propagation_height.py")
     run = run_case(case, raise_if_interrupted=True)
-    propagation.write_report(out, run.summary, case.sph)
+    propagation.write_report(out, run.summary, case.sph, height=height)
 
 
 if __name__ == "__main__":

@@ -18,8 +18,7 @@ def main() -> None:
     with xr.open_dataset(f"{out}/run/gauges.nc") as ds:
         gauges = ds.load()
     t = gauges["time"].values
-    P.HEIGHT = height  # the height the run's stroke was set for
-    linear = P.linear_gauges(float(t[-1]))
+    linear = P.linear_gauges(float(t[-1]), height)  # the height the run's stroke was set for
     t_lin = linear["time"].values
     omega = 2 * math.pi / P.PERIOD
     for x in (1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0):

@@ -63,7 +63,7 @@ def end_time() -> float:
 
 
 def validation_case(spacing: float | None, out: Path, end: float | None = None,
-                    sph: dict | None = None):
+                    sph: dict | None = None, height: float = HEIGHT):
     data = {
         "name": "propagation",
         "fluid": {"spacing": spacing or SPACING, "depth": DEPTH},
@@ -71,7 +71,7 @@ def validation_case(spacing: float | None, out: Path, end: float | None = None,
             # the bed runs a little behind the hinge, as in cases/zhang2001.yaml
             "walls": [[[-0.1, 0.0], [FLUME, 0.0], [FLUME, WALL_TOP]]],
             "wavemaker": {"type": "flap", "x": 0.0, "hinge_z": 0.0, "top_z": 1.0,
-                          "period": PERIOD, "height": HEIGHT, "ramp": RAMP}},
+                          "period": PERIOD, "height": height, "ramp": RAMP}},
         "time": {"end": end or end_time()},
         "output": {"dir": str(out / "run")},
         "gauges": {"every": SAMPLE_EVERY,
@@ -135,23 +135,23 @@ def measure(gauges: xr.Dataset) -> dict:
             "phase": phase_speed_fit(xs[fit], phases[fit], omega), "t_end": t_end}
 
 
-def linear_gauges(t_end: float) -> xr.Dataset:
+def linear_gauges(t_end: float, height: float = HEIGHT) -> xr.Dataset:
     """Linear theory's surface at the gauges, named and sampled as the run's: the ramped
     flap's waves in this flume, the wall's reflection and the paddle's re-reflection included
     (analysis.flume_transient)."""
-    t, eta = flume_surface(GAUGE_X, t_end, kind="flap", height=HEIGHT, period=PERIOD,
+    t, eta = flume_surface(GAUGE_X, t_end, kind="flap", height=height, period=PERIOD,
                            depth=DEPTH, ramp=RAMP, wall_x=FLUME, dt=SAMPLE_EVERY)
     return xr.Dataset({gauge_name(x): ("time", eta[:, j]) for j, x in enumerate(GAUGE_X)},
                       coords={"time": t})
 
 
-def linear_window(t_end: float) -> dict:
+def linear_window(t_end: float, height: float = HEIGHT) -> dict:
     """The same measurement of linear theory's surface (linear_gauges) in the same windows.
     The windows are not a steady state even there: behind the ramp's front the train
     overshoots, and the dispersive forerunner of the wall's reflection reaches the far gauges
     before (2W - x)/c_g, so linear theory's heights there are not the target, and their trend
     over 1-7 m is not zero."""
-    return measure(linear_gauges(t_end))
+    return measure(linear_gauges(t_end, height))
 
 
 def vs_linear_window(result: dict, linear: dict) -> dict:
@@ -172,7 +172,7 @@ def with_error(m: dict) -> dict:
     return m
 
 
-def metrics_of(result: dict, linear: dict | None = None) -> dict:
+def metrics_of(result: dict, linear: dict | None = None, height: float = HEIGHT) -> dict:
     rows = {r["x"]: r for r in result["gauges"]}
     h1 = rows[FIT_RANGE[0]]["H"]
     h7 = rows[FIT_RANGE[1]]["H"]
@@ -180,11 +180,11 @@ def metrics_of(result: dict, linear: dict | None = None) -> dict:
     c_lin = theory.wavelength(PERIOD, DEPTH) / PERIOD
     lo, hi = FIT_RANGE
     m = {
-        "H_at_1m": metric(h1, HEIGHT, "m", "first harmonic (2 x amplitude) at x = 1 m; "
+        "H_at_1m": metric(h1, height, "m", "first harmonic (2 x amplitude) at x = 1 m; "
                           "target: the H the stroke was chosen for"),
-        "H_at_1m_over_target": metric(h1 / HEIGHT, 1.0, "",
+        "H_at_1m_over_target": metric(h1 / height, 1.0, "",
                                       "linear wavemaker theory: 1 (ideal fluid, no gap)"),
-        "H_at_7m": metric(h7, HEIGHT, "m", "first harmonic at x = 7 m"),
+        "H_at_7m": metric(h7, height, "m", "first harmonic at x = 7 m"),
         "height_loss_per_metre": metric(d["loss_percent_per_m"], 0.0, "% per m",
                                         f"100 (1 - exp(s)), s from ln H = a + s x over "
                                         f"{lo:g}-{hi:g} m; inviscid theory: 0"),
@@ -209,7 +209,8 @@ def metrics_of(result: dict, linear: dict | None = None) -> dict:
     return {k: with_error(v) for k, v in m.items()}
 
 
-def figures(result: dict, gauges: xr.Dataset, out: Path, linear: dict) -> list[str]:
+def figures(result: dict, gauges: xr.Dataset, out: Path, linear: dict,
+            height: float = HEIGHT) -> list[str]:
     rows = result["gauges"]
     xs = np.array([r["x"] for r in rows])
     hs = np.array([r["H"] for r in rows])
@@ -224,7 +225,7 @@ def figures(result: dict, gauges: xr.Dataset, out: Path, linear: dict) -> list[s
         ax.plot(xf, d["H0"] * np.exp(d["slope"] * xf), "r-",
                 label=f"fit over {FIT_RANGE[0]:g}-{FIT_RANGE[1]:g} m: "
                       f"{d['loss_percent_per_m']:.1f} % lost per m")
-    ax.axhline(HEIGHT, color="k", ls="--", label=f"target H = {HEIGHT} m")
+    ax.axhline(height, color="k", ls="--", label=f"target H = {height} m")
     ax.set_ylabel("wave height H (m)")
     ax.set_ylim(bottom=0)
     ax.legend(fontsize=8)
@@ -254,9 +255,9 @@ def figures(result: dict, gauges: xr.Dataset, out: Path, linear: dict) -> list[s
     return ["heights.png", "gauges.png"]
 
 
-def gauge_rows(result: dict, linear: dict) -> list[list]:
+def gauge_rows(result: dict, linear: dict, height: float = HEIGHT) -> list[list]:
     return [[r["x"], r["t_lo"] if r["periods"] else None, r["t_hi"] if r["periods"] else None,
-             r["periods"], r["H"], r["H"] / HEIGHT, lin["H"], r["H"] / lin["H"], r["phase"]]
+             r["periods"], r["H"], r["H"] / height, lin["H"], r["H"] / lin["H"], r["phase"]]
             for r, lin in zip(result["gauges"], linear["gauges"], strict=True)]
 
 
@@ -279,29 +280,31 @@ def run_propagation(out: Path, spacing: float | None = None, end: float | None =
     return write_report(out, run.summary, case.sph, echo)
 
 
-def write_report(out: Path, summary: dict, sph, echo=print) -> dict:
-    """Measure the run in out/run and write the report (also on its own, from a finished run)."""
+def write_report(out: Path, summary: dict, sph, echo=print, height: float = HEIGHT) -> dict:
+    """Measure the run in out/run and write the report (also on its own, from a finished run);
+    height: the H its stroke was set for."""
     with xr.open_dataset(out / "run" / "gauges.nc") as ds:
         gauges = ds.load()
     result = measure(gauges)
-    linear = linear_window(result["t_end"])
-    m = metrics_of(result, linear)
-    files = figures(result, gauges, out, linear)
+    linear = linear_window(result["t_end"], height)
+    m = metrics_of(result, linear, height)
+    files = figures(result, gauges, out, linear, height)
     data = {"case": "propagation", "spacing": summary["spacing"], **sph.record(),
             "run": {k: summary[k] for k in ("status", "n_fluid", "n_boundary", "steps", "t_end",
                                             "wall_time_s", "particle_steps_per_s", "threads")},
-            "diagnosis": summary.get("diagnosis"), "fit_range_m": list(FIT_RANGE),
+            "diagnosis": summary.get("diagnosis"), "target_height_m": height,
+            "fit_range_m": list(FIT_RANGE),
             "gauges": result["gauges"], "linear_window_gauges": linear["gauges"],
             "metrics": m, "figures": files}
     write_json(out / "validation.json", data)
     write_text(out / "report.md", report_text(data, result, linear))
-    echo(text_table(GAUGE_HEADER, gauge_rows(result, linear)))
+    echo(text_table(GAUGE_HEADER, gauge_rows(result, linear, height)))
     echo(text_table(METRIC_HEADER, metric_rows(m)))
     return data
 
 
 def report_text(data: dict, result: dict, linear: dict) -> str:
-    r = data["run"]
+    r, height = data["run"], data["target_height_m"]
     cg = theory.group_velocity(PERIOD, DEPTH)
     lo1, hi1, n1 = gauge_window(FIT_RANGE[0], result["t_end"])
     lo7, hi7, n7 = gauge_window(FIT_RANGE[1], result["t_end"])
@@ -310,7 +313,7 @@ def report_text(data: dict, result: dict, linear: dict) -> str:
         "cut there and gauges without a whole period are not measured.**")
     return "\n".join([
         "# Validation: wave propagation along a 12 m flume", "",
-        f"Flap hinged at the bed at x = 0, d {DEPTH} m, T {PERIOD} s, target H {HEIGHT} m "
+        f"Flap hinged at the bed at x = 0, d {DEPTH} m, T {PERIOD} s, target H {height} m "
         f"(ramp {RAMP:g} s), vertical wall at x = {FLUME:g} m; scheme {data['scheme_label']}, "
         f"dx {data['spacing']} m: {r['n_fluid']} fluid + {r['n_boundary']} boundary particles, "
         f"{r['steps']} steps to t = {r['t_end']:.2f} s in {r['wall_time_s']:.0f} s wall "
@@ -331,5 +334,5 @@ def report_text(data: dict, result: dict, linear: dict) -> str:
         "windows: the windows are not a steady state, and linear theory's heights in them "
         "are the fair reference for what the solver loses.", "",
         "## Gauges", "",
-        markdown_table(GAUGE_HEADER, gauge_rows(result, linear)), "",
+        markdown_table(GAUGE_HEADER, gauge_rows(result, linear, height)), "",
         "![heights and phase](heights.png)", "", "![gauges](gauges.png)", ""])
