@@ -56,6 +56,27 @@ def test_closed_inviscid_sloshing_conserves_energy():
     assert energy_drift(energy.rows) == pytest.approx(0.0, abs=0.05)
 
 
+def test_dynamic_boundary_energy_closes_the_budget_of_an_inviscid_sloshing():
+    """Dynamic boundary particles store the work of their pressure as their own elastic
+    energy (their density follows continuity): counted in `wall`, the budget of a closed
+    inviscid sloshing stays within 2 % of the energy set in motion at every sample (the
+    fluid's alone swings by 3.5 % as the water presses on the walls and lets go)."""
+    data = tank_dict(spacing=0.04, end=0.6)
+    data["fluid"] = {"spacing": 0.04, "blocks": [{"x": [0.0, 0.5], "z": [0.0, 0.4]},
+                                                 {"x": [0.5, 1.0], "z": [0.0, 0.2]}]}
+    data["sph"] = {"scheme": "modern", "nu": 0.0, "density_diffusion": None,
+                   "paddle_boundary": "same"}
+    case, scene, model = _setup(data)
+    energy = EnergyMonitor(model, 0.05)
+    Simulation(model, 0.6, [energy]).run()
+    a = np.asarray(energy.rows)
+    total = a[:, 1:5].sum(axis=1)
+    released = a[0, 2] - a[:, 2].min()
+    assert a[:, 1].max() > 0.2 * released  # the water really moves
+    assert a[:, 4].max() > a[:, 4].min() + 0.02 * released  # the walls store energy
+    assert np.abs(total - total[0]).max() < 0.02 * released
+
+
 def test_the_paddle_does_positive_work_and_the_budget_closes(tmp_path):
     """The water first settles onto the springy wall rows (potential energy dissipated), so
     the budget of the waves is the difference from the same flume with a paddle at rest."""

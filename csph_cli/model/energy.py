@@ -1,4 +1,5 @@
-"""The energy budget of the fluid: kinetic, potential, elastic (Tait) and wall-spring energy."""
+"""The energy budget of the fluid: kinetic, potential, elastic (Tait) and the walls' stored
+energy (the Lennard-Jones springs, or the dynamic boundary particles' own elastic energy)."""
 
 import math
 
@@ -8,6 +9,7 @@ from .params import (
     B_TAIT,
     BOUNDARY,
     BOUNDARY_LJ,
+    BOUNDARY_MDBC,
     CELL_REACH,
     GAMMA,
     GZ,
@@ -15,6 +17,7 @@ from .params import (
     LJ_N1,
     LJ_N2,
     LJ_R0,
+    MDBC_PADDLE,
     RHO_REF,
 )
 from .state import FIXED, FLUID, KIND, MASS, PADDLE, RHO, U, W, X, Z
@@ -26,11 +29,17 @@ def energies(S, prm, cstart):
 
     elastic: m e(rho) with e = int_rho0^rho p / rho'^2 drho' for eq. (9);
     wall: the potential of the Lennard-Jones force (10), U(r) = D [((r0/r)^n1 - 1)/n1 -
-    ((r0/r)^n2 - 1)/n2] for r < r0, so that kinetic + potential + elastic + wall changes only
-    by the paddle's work and by what viscosity, XSPH and the Shepard filter dissipate.
+    ((r0/r)^n2 - 1)/n2] for r < r0; with dynamic boundary particles, their own m e(rho) (their
+    density follows continuity, so the work of their pressure on the fluid is stored there;
+    mDBC particles, whose density is set from the water, store nothing). So kinetic +
+    potential + elastic + wall changes only by the paddle's work and by what viscosity, density
+    diffusion, XSPH and the Shepard filter dissipate.
     """
     rho0, b, gamma, g = prm[RHO_REF], prm[B_TAIT], prm[GAMMA], -prm[GZ]
-    springs = int(prm[BOUNDARY]) == BOUNDARY_LJ  # dynamic boundaries have no wall springs
+    boundary = int(prm[BOUNDARY])
+    springs = boundary == BOUNDARY_LJ
+    mdbc_walls = boundary == BOUNDARY_MDBC
+    mdbc_paddle = mdbc_walls or prm[MDBC_PADDLE] > 0.0
     d_lj, r0, n1, n2 = prm[LJ_D], prm[LJ_R0], prm[LJ_N1], prm[LJ_N2]
     reach = int(prm[CELL_REACH])
     scale = b / (rho0 ** gamma * (gamma - 1.0))
@@ -39,7 +48,15 @@ def energies(S, prm, cstart):
     elastic = 0.0
     wall = 0.0
     for a in prange(S.shape[1]):
-        if S[KIND, a] != FLUID:
+        kind = S[KIND, a]
+        if kind != FLUID:
+            if springs or not (kind == FIXED or kind == PADDLE):
+                continue
+            if (kind == FIXED and mdbc_walls) or (kind == PADDLE and mdbc_paddle):
+                continue
+            rho = S[RHO, a]
+            wall += S[MASS, a] * (scale * (rho ** (gamma - 1.0) - rho0 ** (gamma - 1.0))
+                                  + b * (1.0 / rho - 1.0 / rho0))
             continue
         m, rho = S[MASS, a], S[RHO, a]
         kinetic += 0.5 * m * (S[U, a] ** 2 + S[W, a] ** 2)
@@ -53,8 +70,8 @@ def energies(S, prm, cstart):
         for jz in range(iz - reach, iz + reach + 1):
             first, last = row_span(cstart, prm, ix, jz, reach)
             for j in range(first, last):
-                kind = S[KIND, j]
-                if kind != FIXED and kind != PADDLE:
+                kind_j = S[KIND, j]
+                if kind_j != FIXED and kind_j != PADDLE:
                     continue
                 r = math.hypot(S[X, a] - S[X, j], S[Z, a] - S[Z, j])
                 if r < r0:
