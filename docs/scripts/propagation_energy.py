@@ -12,7 +12,10 @@ c_g (t - t0) / 2 on average, and energy decays at 2 alpha); a loss of energy to 
 noise would not show here (the noise is kinetic and elastic energy still in the flume).
 Used in docs/fidelity.md, section 1. From the repository root:
 
-    NUMBA_NUM_THREADS=1 .venv/bin/python docs/scripts/propagation_energy.py 0.03 OUT [END]
+    NUMBA_NUM_THREADS=1 .venv/bin/python docs/scripts/propagation_energy.py 0.03 OUT [KEY=VALUE]
+
+KEY=VALUE (repeatable) sets an sph key over the preset, read as YAML (density_diffusion=null);
+a bare number after OUT ends the runs there (a smoke test).
 """
 
 import csv
@@ -20,6 +23,7 @@ import sys
 from pathlib import Path
 
 import numpy as np
+import yaml
 
 from csph_cli.case import case_from_dict
 from csph_cli.run.runner import run_case
@@ -28,11 +32,12 @@ from csph_cli.workflows.validate import propagation
 EVERY = 0.05  # s between samples of the budget
 
 
-def run(spacing: float, out: Path, at_rest: bool, end: float | None) -> np.ndarray:
+def run(spacing: float, out: Path, at_rest: bool, end: float | None,
+        sph: dict) -> np.ndarray:
     out.mkdir(parents=True, exist_ok=True)
     data = propagation.validation_case(spacing, out, end, sph={"scheme": "modern"}).model_dump(
         mode="json")
-    data["sph"] = {"scheme": "modern"}
+    data["sph"] = {"scheme": "modern", **sph}
     if at_rest:  # the same scene and particles, the flap still
         wavemaker = data["geometry"]["wavemaker"]
         wavemaker["height"] = None
@@ -51,9 +56,13 @@ def run(spacing: float, out: Path, at_rest: bool, end: float | None) -> np.ndarr
 
 def main() -> None:
     spacing, out = float(sys.argv[1]), Path(sys.argv[2])
-    end = float(sys.argv[3]) if len(sys.argv) > 3 else None  # shorter: a smoke test
-    waves = run(spacing, out / "waves", False, end)
-    rest = run(spacing, out / "rest", True, end)
+    extra = sys.argv[3:]
+    sph = dict(item.split("=", 1) for item in extra if "=" in item)
+    sph = {k: yaml.safe_load(v) for k, v in sph.items()}
+    ends = [float(item) for item in extra if "=" not in item]
+    end = ends[0] if ends else None  # shorter: a smoke test
+    waves = run(spacing, out / "waves", False, end, sph)
+    rest = run(spacing, out / "rest", True, end, sph)
     n = min(len(waves), len(rest))
     t = waves[:n, 0]
     held = (waves[:n, 1:5].sum(1) - waves[0, 1:5].sum()) - (rest[:n, 1:5].sum(1)
