@@ -39,21 +39,28 @@ def test_a_particle_through_the_bed_is_caught_as_a_leak():
     assert watch.summary()["n_leaked"] >= 1
 
 
-def test_closed_inviscid_sloshing_conserves_energy():
-    """No viscosity, XSPH or Shepard filter: only the time integration can change E."""
-    data = tank_dict(spacing=0.05, end=0.5)
-    data["fluid"] = {"spacing": 0.05, "blocks": [{"x": [0.0, 0.5], "z": [0.0, 0.4]},
-                                                 {"x": [0.5, 1.0], "z": [0.0, 0.2]}]}
-    data["sph"] = {"scheme": "paper", "alpha": 0.0, "xsph": 0.0, "shepard_every": 0}
+def _sloshing_budget(spacing: float, end: float, sph: dict):
+    """A closed tank with a step in its water released at rest: (energy rows, the total
+    energy at each sample, the potential energy released at most)."""
+    data = tank_dict(spacing=spacing, end=end)
+    data["fluid"] = {"spacing": spacing, "blocks": [{"x": [0.0, 0.5], "z": [0.0, 0.4]},
+                                                    {"x": [0.5, 1.0], "z": [0.0, 0.2]}]}
+    data["sph"] = sph
     case, scene, model = _setup(data)
     energy = EnergyMonitor(model, 0.05)
-    Simulation(model, 0.5, [energy]).run()
+    Simulation(model, end, [energy]).run()
     a = np.asarray(energy.rows)
-    total = a[:, 1:5].sum(axis=1)
     released = a[0, 2] - a[:, 2].min()
     assert a[:, 1].max() > 0.2 * released  # the water really moves
+    return energy.rows, a[:, 1:5].sum(axis=1), released
+
+
+def test_closed_inviscid_sloshing_conserves_energy():
+    """No viscosity, XSPH or Shepard filter: only the time integration can change E."""
+    rows, total, released = _sloshing_budget(
+        0.05, 0.5, {"scheme": "paper", "alpha": 0.0, "xsph": 0.0, "shepard_every": 0})
     assert abs(total[-1] - total[0]) < 0.05 * released
-    assert energy_drift(energy.rows) == pytest.approx(0.0, abs=0.05)
+    assert energy_drift(rows) == pytest.approx(0.0, abs=0.05)
 
 
 def test_dynamic_boundary_energy_closes_the_budget_of_an_inviscid_sloshing():
@@ -61,19 +68,10 @@ def test_dynamic_boundary_energy_closes_the_budget_of_an_inviscid_sloshing():
     energy (their density follows continuity): counted in `wall`, the budget of a closed
     inviscid sloshing stays within 2 % of the energy set in motion at every sample (the
     fluid's alone swings by 3.5 % as the water presses on the walls and lets go)."""
-    data = tank_dict(spacing=0.04, end=0.6)
-    data["fluid"] = {"spacing": 0.04, "blocks": [{"x": [0.0, 0.5], "z": [0.0, 0.4]},
-                                                 {"x": [0.5, 1.0], "z": [0.0, 0.2]}]}
-    data["sph"] = {"scheme": "modern", "nu": 0.0, "density_diffusion": None,
-                   "paddle_boundary": "same"}
-    case, scene, model = _setup(data)
-    energy = EnergyMonitor(model, 0.05)
-    Simulation(model, 0.6, [energy]).run()
-    a = np.asarray(energy.rows)
-    total = a[:, 1:5].sum(axis=1)
-    released = a[0, 2] - a[:, 2].min()
-    assert a[:, 1].max() > 0.2 * released  # the water really moves
-    assert a[:, 4].max() > a[:, 4].min() + 0.02 * released  # the walls store energy
+    rows, total, released = _sloshing_budget(
+        0.04, 0.6, {"scheme": "modern", "nu": 0.0, "density_diffusion": None})
+    wall = np.asarray(rows)[:, 4]
+    assert wall.max() > wall.min() + 0.02 * released  # the walls store energy
     assert np.abs(total - total[0]).max() < 0.02 * released
 
 
