@@ -173,8 +173,8 @@ def test_unknown_key_top_level_and_nested():
     assert dict_error(data) == (
         "c.yaml: sph.foo: unknown key; allowed: scheme, kernel, h_factor, sound_speed_factor, "
         "gamma, viscosity, alpha, beta, wall_viscosity, nu, xsph, shepard_every, shepard_form, "
-        "boundary, paddle_boundary, boundary_layers, lj, density_diffusion, integrator, "
-        "shifting, cfl, out_of_range, density_range")
+        "boundary, paddle_boundary, mdbc_guard, boundary_layers, lj, density_diffusion, "
+        "integrator, shifting, cfl, out_of_range, density_range")
     data = minimal_dict()
     data["sph"] = {"lj": {"n3": 1}}
     assert dict_error(data) == "c.yaml: sph.lj.n3: unknown key; allowed: n1, n2, D"
@@ -320,6 +320,7 @@ def test_a_stored_case_without_a_newer_key_reads_as_what_csph_did_then():
     filled = with_before_keys(stored)
     assert filled["geometry"]["wavemaker"]["absorption_q"] == 2.0
     assert filled["sph"]["paddle_boundary"] == "same" and filled["sph"]["shepard_form"] == "plain"
+    assert filled["sph"]["mdbc_guard"] == 0.0
     assert "absorption_q" not in stored["geometry"]["wavemaker"]  # a copy
     assert "wavemaker" not in with_before_keys({"sph": {}, "geometry": {}})["geometry"]
     kept = with_before_keys({"sph": {"shepard_form": "hydrostatic"}})

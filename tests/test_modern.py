@@ -436,3 +436,44 @@ def test_breakwater_layers_lie_in_the_solid_with_normals_out_of_it(slope):
     assert on_face.sum() > 3
     probe = fixed[on_face] + 0.5 * dx * normals[on_face]
     assert not geo.inside_polygon(probe[:, 0], probe[:, 1], poly).any()
+
+
+def test_contact_guard_acts_only_on_a_particle_about_to_pass_an_mdbc_wall():
+    """The guard is eq. (10) with r0 = 0.6 dx between fluid and mDBC particles: in a still tank
+    no pair is that close and the rates are those without it; a particle moved to 0.3 dx from a
+    bed particle gets exactly the Lennard-Jones push from it, and nobody else changes."""
+    from csph_cli.model.terms import lennard_jones_factor
+
+    _, m = tank(boundary="mdbc")
+    S, prm, dx = m.S, m.prm, m.physics.spacing
+    assert prm[pm.GUARD_R0] == pytest.approx(0.6 * dx) and tank()[1].prm[pm.GUARD_R0] == 0.0
+
+    def rates(guard):
+        p = prm.copy()
+        p[pm.GUARD_R0] = guard
+        mdbc_density(S, m.n, p, m.cstart)
+        equation_of_state_all(S, m.n, p)
+        compute_rates_modern(S, m.n, p, m.cstart)
+        return S[[st.DRHO, st.AX, st.AZ]].copy()
+
+    assert np.array_equal(rates(prm[pm.GUARD_R0]), rates(0.0))
+    fl = np.flatnonzero(S[st.KIND] == st.FLUID)
+    bed = np.flatnonzero((S[st.KIND] == st.FIXED) & (S[st.Z] < 0) & (S[st.Z] > -dx))
+    b = bed[np.argmin(np.abs(S[st.X, bed] - 0.5))]
+    a = fl[np.argmin(np.hypot(S[st.X, fl] - S[st.X, b], S[st.Z, fl] - S[st.Z, b]))]
+    S[st.X, a], S[st.Z, a] = S[st.X, b] + 0.1 * dx, S[st.Z, b] + 0.28 * dx
+    m.sort()
+    S = m.S
+    with_guard, without = rates(prm[pm.GUARD_R0]), rates(0.0)
+    moved = np.flatnonzero(S[st.KIND] == st.FLUID)  # the lowest fluid particle now
+    moved = moved[np.argmin(S[st.Z, moved])]
+    walls = np.flatnonzero(S[st.KIND] == st.FIXED)
+    ex, ez = S[st.X, moved] - S[st.X, walls], S[st.Z, moved] - S[st.Z, walls]
+    f = np.array([lennard_jones_factor(r2, 0.6 * dx, prm[pm.LJ_D], prm[pm.LJ_N1], prm[pm.LJ_N2])
+                  for r2 in ex ** 2 + ez ** 2])
+    assert np.count_nonzero(f) == 1 and f.max() > 0
+    diff = with_guard - without
+    assert diff[1, moved] == pytest.approx(np.sum(f * ex), rel=1e-12)
+    assert diff[2, moved] == pytest.approx(np.sum(f * ez), rel=1e-12)
+    diff[1:, moved] = 0.0
+    assert not np.any(diff)

@@ -14,6 +14,7 @@ import copy
 BEFORE_KEYS = {
     "sph.shepard_form": "plain",            # eq. (18) in every scheme until the key came
     "sph.paddle_boundary": "same",          # the paddle had the walls' boundary model
+    "sph.mdbc_guard": 0.0,                  # mDBC particles had no contact guard
     "geometry.wavemaker.absorption_q": 2.0,  # the absorber's band-pass had Q = 2
 }
 

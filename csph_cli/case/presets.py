@@ -7,7 +7,8 @@ PAPER = {
     "kernel": "cubic", "h_factor": 1.3, "sound_speed_factor": 12.0, "gamma": 7.0,
     "viscosity": "artificial", "alpha": 0.01, "wall_viscosity": 1.0, "beta": 0.0, "nu": 1.0e-6,
     "xsph": 0.5, "shepard_every": 30, "shepard_form": "plain",
-    "boundary": "lennard_jones", "paddle_boundary": "same", "density_diffusion": None,
+    "boundary": "lennard_jones", "paddle_boundary": "same", "mdbc_guard": 0.6,
+    "density_diffusion": None,
     "integrator": "predictor_corrector", "shifting": None, "cfl": 0.3,
     "out_of_range": "stop", "density_range": [0.8, 1.2],
 }

@@ -246,6 +246,9 @@ class SPH(_Model):
     boundary: Literal["lennard_jones", "dynamic", "mdbc"]
     # the paddle's own boundary model: as the walls', or mDBC beside dynamic walls
     paddle_boundary: Literal["same", "mdbc"]
+    # radius, in spacings, of the contact guard between fluid and mDBC particles
+    # (model/boundary_mdbc.py); 0 = off
+    mdbc_guard: Annotated[float, Strict(), Field(ge=0, le=1)]
     boundary_layers: Annotated[int, Strict(), Field(ge=1, le=8)] | None = None  # None: fill 2h
     lj: LennardJones = Field(default_factory=LennardJones)
     density_diffusion: DensityDiffusion | None

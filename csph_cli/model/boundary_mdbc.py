@@ -15,6 +15,7 @@ from .jit import kernel, parallel, prange
 from .kernel import kernel_grad_factor, kernel_w
 from .params import BOUNDARY, BOUNDARY_MDBC, CELL_REACH, KERNEL, MDBC_PADDLE, RHO_REF, SIGMA_K, H
 from .state import FIXED, FLUID, KIND, MASS, NX, NZ, PADDLE, RHO, WD, X, Z
+from .terms import lennard_jones_factor
 
 DET_MIN = 1e-3  # below it the corrected system is ill-posed (too few fluid neighbours)
 COND_MAX = 50.0  # above it (length-free infinity-norm condition number) the gradient is not trusted
@@ -117,3 +118,13 @@ def ghost_extrapolation(a00, a01, a02, a10, a11, a12, a20, a21, a22, b0, b1, b2,
     gxr = (i10 * b0 + i11 * e1 + i12 * e2) / h
     gzr = (i20 * b0 + i21 * e1 + i22 * e2) / h
     return rho_g - 2.0 * d * (nx * gxr + nz * gzr)
+
+
+@kernel
+def contact_guard_factor(r2, r0, d_coef, n1, n2):
+    """Eq. (10) with r0 = sph.mdbc_guard dx (0.6), between a fluid and an mDBC particle: the
+    latter's pressure comes from the water's, so a film at rho0 is not pushed back as it closes
+    on the wall, and the kernel's gradient vanishes as r -> 0. In flow along a wall the nearest
+    boundary particle is a spacing away, so it acts only on a particle about to pass; above 0.5
+    because the gap between two particles of a row is half a spacing from each."""
+    return lennard_jones_factor(r2, r0, d_coef, n1, n2)

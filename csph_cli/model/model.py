@@ -66,6 +66,7 @@ class Physics:
     shepard_every: int
     shepard_hydrostatic: bool = False  # the filter on the density less its hydrostatic part
     paddle_mdbc: bool = False  # the paddle's density by mDBC beside dynamic walls
+    mdbc_guard: float = 0.0  # radius of the contact guard at mDBC particles, in spacings
     rho_tol: float = 0.2
     cell_reach: int = 2  # cells of side 2h / reach; 2 measured faster (docs/performance.md)
     density_diffusion: float = 0.0  # delta of the density diffusion; 0 = the paper
@@ -193,6 +194,10 @@ class Model:
             self.prm[pm.MDBC_PADDLE] = 1.0 if ph.paddle_mdbc else 0.0
             if paddle.absorbing is not None:
                 self._set_absorber(paddle.absorbing, paddle.omega)
+        if ph.boundary == "mdbc" or (paddle is not None and ph.paddle_mdbc):
+            # mDBC particles' pressure does not rise as water closes on them (it comes from
+            # the water's own): closer than mdbc_guard dx, a contact guard stops what would pass
+            self.prm[pm.GUARD_R0] = ph.mdbc_guard * ph.spacing
         ncells = ncx * ncz
         self.cstart = np.zeros(ncells + 2, dtype=np.int64)
         self._cursor = np.zeros(ncells + 1, dtype=np.int64)

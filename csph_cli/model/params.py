@@ -13,8 +13,8 @@ import numpy as np
  RHO_HI, OUT_OF_RANGE, WALL_VISC,
  PAD_CX, PAD_CU, PAD_CT, ABS_GAIN, ABS_OFFSET, ABS_DELAY, ABS_COS, ABS_Q, ABS_TAU, ABS_X1,
  ABS_X2, ABS_LIMIT, ABS_SWL, ABS_ZLO, ABS_MEAN, ABS_STARTED, DAMP_A, DAMP_B,
- DAMP_RATE, SHEPARD_HYDRO, MDBC_PADDLE) = range(70)
-NPARAMS = 70
+ DAMP_RATE, SHEPARD_HYDRO, MDBC_PADDLE, GUARD_R0) = range(71)
+NPARAMS = 71
 
 PADDLE_NONE, PADDLE_FLAP, PADDLE_PISTON = 0, 1, 2
 # codes of the modern scheme's options (see model/modern.py); the paper's scheme ignores them

@@ -9,6 +9,7 @@ divisions dominate the cost of a pair."""
 
 import math
 
+from .boundary_mdbc import contact_guard_factor
 from .cells import cell_coords, row_span
 from .diffusion import (
     antuono_diffusion,
@@ -34,6 +35,7 @@ from .params import (
     DIFFUSION_FOURTAKAS,
     ETA2,
     GAMMA,
+    GUARD_R0,
     GX,
     GZ,
     KERNEL,
@@ -101,6 +103,9 @@ def compute_rates_modern(S, n, prm, cstart):
     dbc = boundary != BOUNDARY_LJ
     mdbc = boundary == BOUNDARY_MDBC
     paddle_mdbc = prm[MDBC_PADDLE] > 0.0  # the paddle by mDBC beside dynamic walls
+    guard_r0 = prm[GUARD_R0]  # the contact guard of mDBC particles (contact_guard_factor)
+    guard = guard_r0 > 0.0
+    guard2 = guard_r0 * guard_r0
     laminar = int(prm[VISCOSITY]) == VISCOSITY_LAMINAR
     nu = prm[NU]
     wall_visc = prm[WALL_VISC]
@@ -167,6 +172,12 @@ def compute_rates_modern(S, n, prm, cstart):
                     if kind_b == PADDLE:
                         power += f * (dx * S[U, b] + dz * S[W, b])
                     continue
+                if guard and kind_b != FLUID and r2 < guard2 and (mdbc or kind_b == PADDLE):
+                    f = contact_guard_factor(r2, guard_r0, lj_d, n1, n2)
+                    ax += f * dx
+                    az += f * dz
+                    if kind_b == PADDLE:
+                        power += f * (dx * S[U, b] + dz * S[W, b])
                 r = math.sqrt(r2)
                 q = r / h
                 grad_f = kernel_grad_factor(q, r, h, sigma, code)

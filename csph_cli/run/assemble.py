@@ -26,7 +26,7 @@ def physics_of(case: Case, scene: Scene) -> Physics:
         lj_d=sph.lj.D if sph.lj.D is not None else g * (d + wave_h), lj_n1=sph.lj.n1,
         lj_n2=sph.lj.n2, cfl=sph.cfl, shepard_every=sph.shepard_every,
         shepard_hydrostatic=sph.shepard_form == "hydrostatic",
-        paddle_mdbc=sph.paddle_boundary == "mdbc",
+        paddle_mdbc=sph.paddle_boundary == "mdbc", mdbc_guard=sph.mdbc_guard,
         density_diffusion=dd.delta if dd is not None else 0.0,
         diffusion=dd.type if dd is not None else "molteni", kernel=sph.kernel,
         viscosity=sph.viscosity, nu=sph.nu, boundary=sph.boundary, integrator=sph.integrator,
