@@ -32,7 +32,12 @@ def mini_flume(absorption: str, kind: str = "flap", end: float = 24.0) -> dict:
                      "wavemaker": {"type": kind, "x": 0.0, "top_z": 0.4, "period": PERIOD,
                                    "height": 0.03, "ramp": 2 * PERIOD,
                                    "absorption": absorption}},
-        "sph": {"scheme": "modern"}, "time": {"end": end}, "output": {"frames_every": 0},
+        # h 1.7 dx, the preset's until 2026-12-18, for which these thresholds were measured:
+        # the rigid paddle's beat over periods 6-20 depends on how the re-reflections' phases
+        # fall in this short flume, which the kernel's width moves (at 2.0 dx its swing is
+        # 5.6 % against 14 %, while the absorbing run's scatter is 4.1 % against 3.7 %)
+        "sph": {"scheme": "modern", "h_factor": 1.7}, "time": {"end": end},
+        "output": {"frames_every": 0},
         "gauges": {"every": 0.02, "points": [{"name": f"e{i}", "kind": "surface", "x": x}
                                              for i, x in enumerate(GAUGES)]},
     }

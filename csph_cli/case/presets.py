@@ -14,7 +14,7 @@ PAPER = {
 }
 
 MODERN = {
-    # Wendland C2 with h = 1.7 dx, dynamic boundary layers, Fourtakas density diffusion, no XSPH
+    # Wendland C2 with h = 2.0 dx, dynamic boundary layers, Fourtakas density diffusion, no XSPH
     # and no Shepard filter (DualSPHysics' wave settings), stepped by predict-evaluate-correct
     # with one rate evaluation a step (as accurate as the symplectic scheme on the propagation
     # test, at half the cost); water's laminar viscosity instead of the artificial one (the
@@ -24,9 +24,12 @@ MODERN = {
     # a third fewer steps than 0.2 with the same waves, dam breaks and stability matrix); the
     # paddle by mDBC beside dynamic walls (it makes the height asked of it: 98.4 % at 1 m
     # against 96.7 %, and absorbs better, while the walls keep the dynamic boundary's hold at
-    # impacts, where full mDBC lets particles through)
+    # impacts, where full mDBC lets particles through); h = 2.0 dx instead of DualSPHysics'
+    # 1.7, since the contact guard at the mDBC paddle (mdbc_guard) holds its film: the flap
+    # makes its height (100.2 % at 1 m), the loss falls with dx (0.77 % per m at dx 0.02
+    # against 1.14 %), the Zhang standing wave is within 5 % of H, at 1.05x the cost
     **PAPER,
-    "kernel": "wendland", "h_factor": 1.7, "xsph": 0.0, "shepard_every": 0,
+    "kernel": "wendland", "h_factor": 2.0, "xsph": 0.0, "shepard_every": 0,
     "shepard_form": "hydrostatic", "paddle_boundary": "mdbc",
     "boundary": "dynamic", "density_diffusion": {"type": "fourtakas", "delta": 0.1},
     "integrator": "pec", "cfl": 0.3, "out_of_range": "retire",
