@@ -16,6 +16,7 @@ from csph_cli.model import state as st
 from csph_cli.model.boundary_mdbc import mdbc_density
 from csph_cli.model.casualties import casualty_buffer, retire_out_of_range
 from csph_cli.model.diffusion import renormalised_density_gradient
+from csph_cli.model.energy import energies
 from csph_cli.model.eos import equation_of_state_all
 from csph_cli.model.kernel import wendland_grad_of_r, wendland_of_r
 from csph_cli.model.rates_modern import compute_rates_modern
@@ -477,3 +478,13 @@ def test_contact_guard_acts_only_on_a_particle_about_to_pass_an_mdbc_wall():
     assert diff[2, moved] == pytest.approx(np.sum(f * ez), rel=1e-12)
     diff[1:, moved] = 0.0
     assert not np.any(diff)
+    # the energy budget holds the guard's spring: U(r) of eq. (10) for that one pair
+    r = float(np.min(np.hypot(ex, ez)))
+    q = 0.6 * dx / r
+    n1, n2 = prm[pm.LJ_N1], prm[pm.LJ_N2]
+    spring = prm[pm.LJ_D] * ((q ** n1 - 1.0) / n1 - (q ** n2 - 1.0) / n2)
+    wall = energies(S, prm, m.cstart)[3]
+    assert wall == pytest.approx(S[st.MASS, moved] * spring, rel=1e-12) and wall > 0
+    p = prm.copy()
+    p[pm.GUARD_R0] = 0.0
+    assert energies(S, p, m.cstart)[3] == 0.0

@@ -12,6 +12,7 @@ from .params import (
     BOUNDARY_MDBC,
     CELL_REACH,
     GAMMA,
+    GUARD_R0,
     GZ,
     LJ_D,
     LJ_N1,
@@ -31,7 +32,8 @@ def energies(S, prm, cstart):
     wall: the potential of the Lennard-Jones force (10), U(r) = D [((r0/r)^n1 - 1)/n1 -
     ((r0/r)^n2 - 1)/n2] for r < r0; with dynamic boundary particles, their own m e(rho) (their
     density follows continuity, so the work of their pressure on the fluid is stored there;
-    mDBC particles, whose density is set from the water, store nothing). So kinetic +
+    mDBC particles, whose density is set from the water, store nothing but the same potential
+    with r0 = the contact guard's radius, where sph.mdbc_guard is on). So kinetic +
     potential + elastic + wall changes only by the paddle's work and by what viscosity, density
     diffusion, XSPH and the Shepard filter dissipate.
     """
@@ -41,6 +43,8 @@ def energies(S, prm, cstart):
     mdbc_walls = boundary == BOUNDARY_MDBC
     mdbc_paddle = mdbc_walls or prm[MDBC_PADDLE] > 0.0
     d_lj, r0, n1, n2 = prm[LJ_D], prm[LJ_R0], prm[LJ_N1], prm[LJ_N2]
+    guard_r0 = prm[GUARD_R0]  # the contact guard at mDBC particles, as in rates_modern
+    guard = guard_r0 > 0.0 and (mdbc_walls or mdbc_paddle)
     reach = int(prm[CELL_REACH])
     scale = b / (rho0 ** gamma * (gamma - 1.0))
     kinetic = 0.0
@@ -63,8 +67,10 @@ def energies(S, prm, cstart):
         potential += m * g * S[Z, a]
         elastic += m * (scale * (rho ** (gamma - 1.0) - rho0 ** (gamma - 1.0))
                         + b * (1.0 / rho - 1.0 / rho0))
-        if not springs:
+        if not (springs or guard):
             continue
+        # the springs of eq. (10): every wall particle, or the mDBC ones the guard acts on
+        radius = r0 if springs else guard_r0
         ix, iz = cell_coords(S[X, a], S[Z, a], prm)
         spring = 0.0
         for jz in range(iz - reach, iz + reach + 1):
@@ -73,9 +79,11 @@ def energies(S, prm, cstart):
                 kind_j = S[KIND, j]
                 if kind_j != FIXED and kind_j != PADDLE:
                     continue
+                if not springs and not (mdbc_walls or kind_j == PADDLE):
+                    continue
                 r = math.hypot(S[X, a] - S[X, j], S[Z, a] - S[Z, j])
-                if r < r0:
-                    q = r0 / r
+                if r < radius:
+                    q = radius / r
                     spring += d_lj * ((q ** n1 - 1.0) / n1 - (q ** n2 - 1.0) / n2)
         wall += m * spring
     return kinetic, potential, elastic, wall

@@ -128,7 +128,8 @@ def analyse(gauges: xr.Dataset, f: dict) -> dict:
     u_linear = theory.standing_wave_u_amplitude(0.25 * length, z, height, period, d)
     wall_amp = float(amp[0])
     # the standing amplitude at the wall from the row: the gauges nearest the wall read low
-    # (their fluid-only kernel sum is cut by the wall's layers, within 2 h = 3.4 dx), so the
+    # (their fluid-only kernel sum is cut by the wall's layers, within the support 2 h: 3.4 dx
+    # at h 1.7 dx, 4 dx at the preset's 2.0, so the row starts at its edge), so the
     # period-T harmonics of the gauges from 4 dx to one L out are split into the incident and
     # the reflected wave (Mansard & Funke, no decay over that L), carried to the wall
     dx = float(gauges.attrs.get("spacing", X[1] - X[0]))
