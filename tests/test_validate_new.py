@@ -134,6 +134,14 @@ def test_propagation_end_to_end_coarse_and_short(tmp_path):
     for name in ["report.md", *saved["figures"]]:
         assert (out / name).exists()
     assert "Windows" in (out / "report.md").read_text()
+    # the report written again from the finished run takes the height its case.yaml says
+    assert pr.run_height(out / "run") == pr.HEIGHT
+    case_yaml = out / "run" / "case.yaml"
+    case_yaml.write_text(case_yaml.read_text().replace("height: 0.09", "height: 0.045"))
+    summary = json.loads((out / "run" / "summary.json").read_text())
+    again = pr.write_report(out, summary, pr.validation_case(0.08, out).sph, echo=lambda *a: None)
+    assert again["target_height_m"] == 0.045
+    assert again["metrics"]["H_at_1m"]["reference"] == pytest.approx(0.045)
 
 
 def test_dambreak_end_to_end_coarse_and_short(tmp_path):

@@ -14,6 +14,7 @@ from pathlib import Path
 
 import numpy as np
 import xarray as xr
+import yaml
 
 from ...analysis import standing as st
 from ...analysis import theory
@@ -280,9 +281,19 @@ def run_propagation(out: Path, spacing: float | None = None, end: float | None =
     return write_report(out, run.summary, case.sph, echo)
 
 
-def write_report(out: Path, summary: dict, sph, echo=print, height: float = HEIGHT) -> dict:
+def run_height(run: Path) -> float:
+    """The H the run's stroke was set for, from the case.yaml it wrote (HEIGHT if it wrote none)."""
+    path = run / "case.yaml"
+    if not path.exists():
+        return HEIGHT
+    return float(yaml.safe_load(path.read_text())["geometry"]["wavemaker"]["height"])
+
+
+def write_report(out: Path, summary: dict, sph, echo=print, height: float | None = None) -> dict:
     """Measure the run in out/run and write the report (also on its own, from a finished run);
-    height: the H its stroke was set for."""
+    height: the H its stroke was set for (by default read from the run's case.yaml)."""
+    if height is None:
+        height = run_height(out / "run")
     with xr.open_dataset(out / "run" / "gauges.nc") as ds:
         gauges = ds.load()
     result = measure(gauges)
