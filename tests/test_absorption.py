@@ -262,3 +262,33 @@ def test_absorption_flumes_take_sph_keys_over_the_modern_preset():
         case = case_from_dict(ab.case_data(kind, 0.05, {"viscosity": "artificial"}), "t")
         assert case.sph.scheme == "modern" and case.sph.viscosity == "artificial"
         assert case_from_dict(ab.case_data(kind, 0.05), "t").sph.departures == {}
+
+
+@pytest.mark.parametrize("kind", ["flap", "piston"])
+def test_the_domain_box_holds_the_paddle_at_its_furthest_excursion(kind):
+    """Water follows the face back; had the box not room for the paddle's largest excursion
+    (S/2 plus the absorber's largest correction, a flap's top (top - hinge) / arm times that),
+    it would be retired as if it had left the flume while still in front of the face (the
+    2:1 slope at dx 0.01 lost 17 particles so at 16 s before the box was widened)."""
+    from csph_cli.model.paddle import move_paddle
+    from csph_cli.model.state import PADDLE, XR, ZR
+    from csph_cli.run.assemble import build_model
+    from csph_cli.scene import build_scene
+
+    case = case_from_dict(mini_flume("active", kind))
+    scene = build_scene(case)
+    model = build_model(case, scene)
+    S, prm = model.S, model.prm
+    limit = model.paddle.absorbing.limit
+    assert limit > 0.0 and prm[pm.XMIN] < scene.box[0]
+    # the prescribed motion at its furthest back, the correction at its limit the same way
+    t = case.geometry.wavemaker.ramp + 0.75 * PERIOD
+    prm[pm.PAD_CX], prm[pm.PAD_CU], prm[pm.PAD_CT] = -limit, 0.0, t
+    move_paddle(S, model.n, prm, t)
+    pad = np.flatnonzero(S[KIND] == PADDLE)
+    face = pad[S[XR, pad] >= S[XR, pad].max() - 1e-9]  # the row the water meets
+    reach = 0.5 * model.paddle.stroke + limit
+    if kind == "flap":
+        reach *= (S[ZR, face].max() - model.paddle.hinge_z) / model.paddle.arm
+    assert S[X, face].min() == pytest.approx(-reach, rel=0.02)
+    assert S[X, face].min() > prm[pm.XMIN]

@@ -118,6 +118,22 @@ class Absorber:
     mean_periods: float = 10.0  # the time constant of the slow mean taken out of D, / T
 
 
+def swept_box(box, paddle: "Paddle | None", top_z: float):
+    """The domain box widened behind the paddle by its largest excursion: fluid that follows
+    the face back must not leave the box (and be retired) while it is still in front of it.
+    The excursion at the still level is S/2 plus the absorber's largest correction; a flap's
+    top moves (top - hinge) / arm times as far."""
+    if paddle is None:
+        return box
+    reach = 0.5 * paddle.stroke + (paddle.absorbing.limit if paddle.absorbing else 0.0)
+    if paddle.kind == "flap":
+        reach *= max(top_z - paddle.hinge_z, 0.0) / paddle.arm
+    xmin, xmax, zmin, zmax = box
+    if paddle.direction < 0:
+        return xmin, xmax + reach, zmin, zmax
+    return xmin - reach, xmax, zmin, zmax
+
+
 @dataclass
 class AdvanceResult:
     t: float
@@ -172,7 +188,8 @@ class Model:
         S[C] = ph.c_ref
         self.S, self.S2 = S, np.empty_like(S)
         self.n_fluid, self.n_boundary = nf, nb + npd
-        xmin, xmax, zmin, zmax = box
+        top_z = float(np.max(paddle_xz[:, 1])) if len(paddle_xz) else 0.0
+        xmin, xmax, zmin, zmax = swept_box(box, paddle, top_z)
         cell = 2.0 * ph.h / ph.cell_reach
         ncx = max(1, math.ceil((xmax - xmin) / cell))
         ncz = max(1, math.ceil((zmax - zmin) / cell))
