@@ -6,6 +6,7 @@ import yaml
 from conftest import flume_dict, tank_dict
 
 from csph_cli.case import case_from_dict
+from csph_cli.model import params as pm
 from csph_cli.model.state import FLUID, ID, KIND, RETIRED, W, X, Z
 from csph_cli.run.assemble import build_model
 from csph_cli.run.callbacks import EnergyMonitor, StabilityWatch
@@ -135,7 +136,7 @@ def test_fluid_out_of_the_box_behind_the_paddle_is_a_leak():
     fluid = np.flatnonzero(S[KIND] == FLUID)
     near = fluid[np.argsort(S[X, fluid])[:2]]  # two of the fluid nearest the flap
     through, over = near
-    xmin = scene.box[0]
+    xmin = model.prm[pm.XMIN]  # the retirement box, widened behind the paddle by its sweep
     S[X, through], S[Z, through] = xmin - 0.05, 0.3  # behind the flap, below its top
     S[Z, over] = 0.85  # it was last seen above the paddle's top ...
     watch.prev_z[int(S[ID, over])] = 0.85
