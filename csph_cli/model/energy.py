@@ -43,8 +43,8 @@ def energies(S, prm, cstart):
     mdbc_walls = boundary == BOUNDARY_MDBC
     mdbc_paddle = mdbc_walls or prm[MDBC_PADDLE] > 0.0
     d_lj, r0, n1, n2 = prm[LJ_D], prm[LJ_R0], prm[LJ_N1], prm[LJ_N2]
-    guard_r0 = prm[GUARD_R0]  # the contact guard at mDBC particles, as in rates_modern
-    guard = guard_r0 > 0.0 and (mdbc_walls or mdbc_paddle)
+    guard_r0 = prm[GUARD_R0]  # the contact guard, set only where mDBC particles exist
+    guard = guard_r0 > 0.0
     reach = int(prm[CELL_REACH])
     scale = b / (rho0 ** gamma * (gamma - 1.0))
     kinetic = 0.0

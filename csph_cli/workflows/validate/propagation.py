@@ -19,7 +19,7 @@ import yaml
 from ...analysis import standing as st
 from ...analysis import theory
 from ...analysis.flume_transient import flume_surface
-from ...case import case_from_dict
+from ...case import CaseLoader, case_from_dict
 from ...output import write_json, write_text
 from ...output.report import figure, markdown_table, metric, save, text_table
 from ...run.runner import run_case
@@ -282,11 +282,9 @@ def run_propagation(out: Path, spacing: float | None = None, end: float | None =
 
 
 def run_height(run: Path) -> float:
-    """The H the run's stroke was set for, from the case.yaml it wrote (HEIGHT if it wrote none)."""
-    path = run / "case.yaml"
-    if not path.exists():
-        return HEIGHT
-    return float(yaml.safe_load(path.read_text())["geometry"]["wavemaker"]["height"])
+    """The H the run's stroke was set for, from the case.yaml it wrote before anything else."""
+    case = yaml.load((run / "case.yaml").read_text(), Loader=CaseLoader)
+    return float(case["geometry"]["wavemaker"]["height"])
 
 
 def write_report(out: Path, summary: dict, sph, echo=print, height: float | None = None) -> dict:
