@@ -16,7 +16,7 @@ parameters:
   sph.scheme: [modern]
 set:
   # each scheme as its preset has it (the modern one: water's laminar viscosity, CFL 0.3, the
-  # paddle by mDBC; docs/fidelity.md); the absorber's band-pass at its default Q = 1, which
+  # paddle by mDBC; docs/fidelity.md); the absorber's band-pass at its default Q = 0.7, which
   # also absorbs the flume's long-wave mode (docs/validation.md). The runs of docs/slopes.md
   # made before these: sweeps/slopes_artificial.yaml (modern) and the notes there.
   geometry.wavemaker.absorption: active

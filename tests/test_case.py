@@ -312,7 +312,7 @@ def test_resolved_yaml_round_trips_every_field(tmp_path):
 
 def test_a_stored_case_without_a_newer_key_reads_as_what_csph_did_then():
     """case/history.py: a case.yaml from before `absorption_q` ran with Q = 2 (today's default
-    is 1), one from before `paddle_boundary` had the paddle as the walls; a key whose parent is
+    is 0.7), one from before `paddle_boundary` had the paddle as the walls; a key whose parent is
     absent (no wavemaker) is not made up, and a key that is there is kept."""
     from csph_cli.case.history import with_before_keys
 

@@ -143,7 +143,7 @@ def test_a_key_csph_gained_since_a_run_was_written_does_not_make_it_a_stranger(t
 
 def test_a_run_from_before_a_key_is_matched_by_what_it_did_then(tanks):
     """A flap flume's case.yaml from before `absorption_q` (its absorber had Q = 2) is not
-    today's default (Q = 1), and is the case that asks for Q = 2."""
+    today's default (Q = 0.7), and is the case that asks for Q = 2."""
     from csph_cli.case import resolved_yaml
     from csph_cli.workflows.sweep_plan import plan_sweep, same_case
 

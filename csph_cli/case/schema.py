@@ -98,8 +98,9 @@ class Wavemaker(_Model):
     absorption: Literal["none", "active"] = "none"
     # the quality Q of the absorber's band-pass about omega: unit gain and zero phase at omega
     # whatever Q; a lower Q absorbs a wider band (a flume's long-wave modes too) and lets the
-    # paddle wander more (measured, docs/validation.md: Q = 1 sends back 3.7 %, Q = 2 6.7 %)
-    absorption_q: Annotated[float, Strict(), Field(ge=0.1, le=20)] = 1.0
+    # paddle wander more (measured, docs/validation.md, dx 0.03, today's modern preset, h 2.0 dx:
+    # Q = 1 sends back 5.4 %, Q = 0.7 4.1 %, Q = 0.5 3.3 %; drift -3.7, -5.1, -7.4 mm)
+    absorption_q: Annotated[float, Strict(), Field(ge=0.1, le=20)] = 0.7
 
     @field_validator("absorption", mode="before")
     @classmethod
