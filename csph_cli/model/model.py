@@ -114,7 +114,7 @@ class Absorber:
     still_level: float
     scan_from: float  # z where the surface scan starts (mid-depth in front of the paddle)
     limit: float  # the largest correction excursion (m)
-    quality: float = 0.7  # Q of the band-pass (the case default, geometry.wavemaker.absorption_q)
+    quality: float  # Q of the band-pass; its default is the case's (wavemaker.absorption_q)
     mean_periods: float = 10.0  # the time constant of the slow mean taken out of D, / T
 
 
