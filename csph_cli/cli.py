@@ -140,13 +140,16 @@ def run(case_file: Path = typer.Argument(..., help="YAML case file"),
                   "run with output.checkpoint_every > 0")
     case, scene = _load(case_file, spacing, end, out, sets)
     from .run.callbacks import CheckpointMismatch
-    from .run.runner import run_case
+    from .run.runner import EXIT_UNSTABLE, SettleError, run_case
 
     try:
         result = run_case(case, progress=not quiet and sys.stderr.isatty(), console=err,
                           resume=resume is not None, scene=scene)
     except CheckpointMismatch as exc:
         _fail(f"--resume: {exc}")
+    except SettleError as exc:
+        err.print(f"{case_file}: {exc}", highlight=False, soft_wrap=True)
+        raise typer.Exit(EXIT_UNSTABLE) from None
     s = result.summary
     line = (f"{case.name}: {s['status']} at t = {s['t_end']:.4g} s, {s['steps']} steps, "
             f"{s['n_fluid']} fluid + {s['n_boundary']} boundary particles, "
@@ -192,12 +195,12 @@ def check(case_file: Path = typer.Argument(..., help="YAML case file"),
 
 
 VALIDATIONS = ("zhang2001", "still_tank", "propagation", "dambreak", "ablation", "streaming",
-               "absorption")
+               "absorption", "loads")
 SCHEMES = ("paper", "modern")
 
 
 SPH_SET_VALIDATIONS = ("zhang2001", "still_tank", "propagation", "dambreak", "streaming",
-                       "absorption")
+                       "absorption", "loads")
 
 
 def _validation_sph(scheme: str, name: str, sets: list[str] | None) -> dict:
@@ -258,6 +261,11 @@ def _run_validation(name: str, out: Path, spacing: float | None, sweep_dx: list 
         run_absorption(out, spacing=spacing,
                        runs=dict(zip(("zone", "wall", "rigid"), runs, strict=True))
                        if runs else None, progress=progress, echo=typer.echo, sph=sph)
+    elif name == "loads":
+        from .workflows.validate.loads import run_loads
+
+        spacings = sweep_dx or ([spacing] if spacing else None)
+        run_loads(out, **({"spacings": spacings} if spacings else {}), sph=sph, echo=typer.echo)
     elif name == "dambreak":
         from .workflows.validate.dambreak import run_dambreak
 
@@ -301,7 +309,8 @@ def _ablation_rows(name: str, rows: str | None) -> list[str] | None:
 def validate(name: str = typer.Argument(..., help=" | ".join(VALIDATIONS)),
              spacing: float = typer.Option(None, "--spacing", help="particle spacing dx"),
              spacings: str = typer.Option(None, "--spacings",
-                                          help="zhang2001: a sweep, e.g. 0.04,0.03,0.02"),
+                                          help="zhang2001, loads: a sweep, e.g. "
+                                          "0.04,0.03,0.02"),
              end: float = typer.Option(None, "--end", help="override the simulated time"),
              out: Path = typer.Option(None, "--out", help="default runs/validate/<name>"),
              scheme: str = typer.Option(None, "--scheme",
@@ -350,9 +359,11 @@ def validate(name: str = typer.Argument(..., help=" | ".join(VALIDATIONS)),
             sweep_dx = [float(v) for v in spacings.split(",") if v.strip()]
         except ValueError:
             _fail(f"--spacings: {spacings!r} is not a list of numbers; allowed: e.g. 0.04,0.02")
-        if len(sweep_dx) < 2 or min(sweep_dx) <= 0 or name != "zhang2001":
+        if name == "loads" and sweep_dx and min(sweep_dx) > 0:
+            pass  # one spacing or several
+        elif len(sweep_dx) < 2 or min(sweep_dx) <= 0 or name != "zhang2001":
             _fail(f"--spacings: {spacings!r}; allowed: two or more positive spacings, for "
-                  "zhang2001")
+                  "zhang2001; one or more for loads")
     if spacing is not None and spacing <= 0:
         _fail(f"--spacing: {spacing:g}; allowed: > 0")
     if end is not None and end <= 0:

@@ -288,7 +288,11 @@ def test_the_domain_box_holds_the_paddle_at_its_furthest_excursion(kind):
     pad = np.flatnonzero(S[KIND] == PADDLE)
     face = pad[S[XR, pad] >= S[XR, pad].max() - 1e-9]  # the row the water meets
     reach = 0.5 * model.paddle.stroke + limit
+    # the row lies half a spacing behind the face (x = 0 at rest), turned with the flap
+    behind = 0.5 * case.fluid.spacing
+    assert S[XR, face] == pytest.approx(-behind)
     if kind == "flap":
+        behind *= np.sqrt(1.0 - (reach / model.paddle.arm) ** 2)  # cos(theta)
         reach *= (S[ZR, face].max() - model.paddle.hinge_z) / model.paddle.arm
-    assert S[X, face].min() == pytest.approx(-reach, rel=0.02)
+    assert S[X, face].min() == pytest.approx(-reach - behind, abs=0.02 * reach)
     assert S[X, face].min() > prm[pm.XMIN]

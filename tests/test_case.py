@@ -118,7 +118,9 @@ def test_minimal_fills_defaults_and_round_trips(tmp_path):
     case = load_case(write(tmp_path, MINIMAL))
     # no sph section: the modern preset (docs/fidelity.md), every value filled in
     assert case.sph.scheme == "modern" and case.sph.kernel == "wendland"
-    assert case.sph.boundary == "dynamic" and case.sph.boundary_layers == 4
+    # mDBC walls, the paddle with them (paddle_boundary same)
+    assert case.sph.boundary == "mdbc" and case.sph.boundary_layers == 4
+    assert case.sph.paddle_boundary == "same"
     assert case.sph.alpha == 0.01 and case.sph.shepard_every == 0
     assert case.sph.lj.n1 == 12 and case.sph.lj.D is None
     paper = load_case(write(tmp_path, MINIMAL + "sph: {scheme: paper}\n", "p.yaml"))
@@ -297,7 +299,7 @@ def test_overrides_apply(tmp_path):
 def test_override_errors(tmp_path):
     msg = file_error(tmp_path, MINIMAL, overrides={"fluid.spacingg": 0.04})
     assert msg.endswith(": override fluid.spacingg: unknown key; allowed: spacing, depth, "
-                        "blocks, density, jitter")
+                        "blocks, density, jitter, settle")
     msg = file_error(tmp_path, MINIMAL, overrides={"fluid.spacing": "fine"})
     assert msg.endswith(": fluid.spacing: must be a number (got 'fine')")
 

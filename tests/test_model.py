@@ -202,7 +202,7 @@ def test_equation_of_state_kernel_only_touches_fluid():
 
 # --------------------------------------------------------------------------- 3. rates
 def perturbed_tank(seed=7, alpha=0.2, beta=0.8):
-    """A 1 m x 0.5 m tank (dx 0.04, 288 fluid particles), jittered, with random u and rho."""
+    """A 1 m x 0.5 m tank (dx 0.04, 300 fluid particles), jittered, with random u and rho."""
     m = tank_model(0.04, 0.5)
     S, prm = m.S, m.prm
     dx = m.physics.spacing
@@ -221,7 +221,10 @@ def perturbed_tank(seed=7, alpha=0.2, beta=0.8):
     S[st.KIND, bd[S[st.X, bd] < 1e-9][:6]] = st.PADDLE
     S[st.KIND, fl[:3]] = st.RETIRED  # retired fluid takes no part
     low = fl[3 + np.argmin(S[st.Z, fl[3:]])]
-    S[st.Z, low] = 0.55 * dx  # one deep inside the LJ range: the force bound on dt governs
+    # one deep inside the LJ range, 0.55 dx above the bed's row (which lies dx / 2 below the
+    # bed line, z = -dx / 2): the force bound on dt governs
+    assert np.isclose(S[st.Z, bd].min(), -0.5 * dx)
+    S[st.Z, low] = S[st.Z, bd].min() + 0.55 * dx
     equation_of_state(S, m.n, prm)
     m.sort()
     return m

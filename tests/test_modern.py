@@ -151,7 +151,8 @@ def reference(S, prm):
     {"density_diffusion": {"type": "antuono", "delta": 0.1}},
     {"viscosity": "laminar", "nu": 1e-3}, {"alpha": 0.3}])
 def test_modern_rates_match_brute_force(sph):
-    _, m = tank(**sph)
+    # the dynamic boundary: its particles' continuity rate is the reference's (mDBC's have none)
+    _, m = tank(boundary="dynamic", **sph)
     jitter(m)
     S, prm = m.S, m.prm
     renormalised_density_gradient(S, m.n, prm, m.cstart)
@@ -294,7 +295,8 @@ def test_paddle_mdbc_beside_dynamic_walls():
         S[st.U, fl] = 0.01
         return m
 
-    hybrid, walls, full = (flume(paddle_boundary="mdbc"), flume(paddle_boundary="same"),
+    hybrid, walls, full = (flume(boundary="dynamic", paddle_boundary="mdbc"),
+                           flume(boundary="dynamic", paddle_boundary="same"),
                            flume(boundary="mdbc"))
     for m in (hybrid, walls, full):
         mdbc_density(m.S, m.n, m.prm, m.cstart)
@@ -308,8 +310,9 @@ def test_paddle_mdbc_beside_dynamic_walls():
     assert np.array_equal(hybrid.S[st.RHO, fix], walls.S[st.RHO, fix])
     assert np.array_equal(hybrid.S[st.DRHO, fix], walls.S[st.DRHO, fix])
     assert np.any(hybrid.S[st.DRHO, fix] != 0.0)
-    # the preset's paddle mDBC costs a scene without a paddle nothing: it is not switched on
-    assert hybrid.prm[pm.MDBC_PADDLE] == 1.0 and tank()[1].prm[pm.MDBC_PADDLE] == 0.0
+    # paddle mDBC costs a scene without a paddle nothing: it is not switched on
+    assert hybrid.prm[pm.MDBC_PADDLE] == 1.0
+    assert tank(boundary="dynamic", paddle_boundary="mdbc")[1].prm[pm.MDBC_PADDLE] == 0.0
 
 
 def test_paddle_mdbc_needs_dynamic_walls():
@@ -321,41 +324,44 @@ def test_paddle_mdbc_needs_dynamic_walls():
 
 # --------------------------------------------------------------------------- layers
 def test_dynamic_boundary_layers_fill_the_support_with_normals_into_the_fluid():
-    case, m = tank()
+    case, m = tank(boundary="dynamic")
     scene = build_scene(case)
     dx = scene.spacing
     assert case.sph.boundary_layers == 4  # ceil(2 x 1.7)
     fixed = scene.fixed
-    # under the bed at x = 0.5: 4 rows, z = 0, -dx, -2 dx, -3 dx
-    col = np.sort(fixed[np.abs(fixed[:, 0] - 0.5) < 0.5 * dx, 1])
-    assert np.allclose(col, [-3 * dx, -2 * dx, -dx, 0.0], atol=1e-9)
-    bed = np.abs(fixed[:, 1] + dx) < 1e-9
+    # under the bed (the line z = 0) at x = 0.5 + dx/2: 4 rows, z = -(k + 1/2) dx
+    col = np.sort(fixed[np.abs(fixed[:, 0] - (0.5 + 0.5 * dx)) < 0.5 * dx, 1])
+    assert np.allclose(col, [-3.5 * dx, -2.5 * dx, -1.5 * dx, -0.5 * dx], atol=1e-9)
+    bed = np.abs(fixed[:, 1] + 1.5 * dx) < 1e-9
     assert np.allclose(scene.fixed_normals[bed & (fixed[:, 0] > 0.1) & (fixed[:, 0] < 0.9)],
                        [0.0, 1.0])
-    # corners are filled: the point diagonally behind the corner (-3 dx, -3 dx) is there, and
-    # its normal points at the corner
-    corner = np.argmin(np.hypot(fixed[:, 0] + 3 * dx, fixed[:, 1] + 3 * dx))
-    assert np.hypot(*(fixed[corner] + 3 * dx)) < 1e-9
+    # corners are filled: the point diagonally behind the corner (-3.5 dx, -3.5 dx) is there,
+    # its normal points at the corner, and its wall distance is its distance to the corner
+    corner = np.argmin(np.hypot(fixed[:, 0] + 3.5 * dx, fixed[:, 1] + 3.5 * dx))
+    assert np.hypot(*(fixed[corner] + 3.5 * dx)) < 1e-9
     assert np.allclose(scene.fixed_normals[corner], [2 ** -0.5, 2 ** -0.5])
-    assert scene.fixed_wall_distance[corner] == pytest.approx((3 * 2 ** 0.5 + 0.5) * dx)
-    # no boundary particle in the water, none closer than 0.5 dx to another
-    assert fixed[:, 0].min() > -3.5 * dx and fixed[:, 1].min() > -3.5 * dx
-    inside = (fixed[:, 0] > 0.5 * dx) & (fixed[:, 0] < 1 - 0.5 * dx) & (fixed[:, 1] > 0.5 * dx)
+    assert scene.fixed_wall_distance[corner] == pytest.approx(3.5 * 2 ** 0.5 * dx)
+    # no boundary particle in the water (all behind the lines), none closer than 0.5 dx to
+    # another
+    assert fixed[:, 0].min() > -4 * dx and fixed[:, 1].min() > -4 * dx
+    inside = (fixed[:, 0] > 0.0) & (fixed[:, 0] < 1.0) & (fixed[:, 1] > 0.0)
     assert not inside.any()
     d = np.hypot(fixed[:, None, 0] - fixed[None, :, 0], fixed[:, None, 1] - fixed[None, :, 1])
     assert np.min(d + np.eye(d.shape[0])) > 0.5 * dx
     # starting hydrostatic: the bed particle's pressure is rho0 g (depth - z) of its column
     S = m.S
-    pb = (S[st.KIND] == st.FIXED) & (np.abs(S[st.X] - 0.5) < 0.5 * dx) & (np.abs(S[st.Z]) < 1e-9)
+    pb = ((S[st.KIND] == st.FIXED) & (np.abs(S[st.X] - (0.5 + 0.5 * dx)) < 0.5 * dx)
+          & (np.abs(S[st.Z] + 0.5 * dx) < 1e-9))
+    assert pb.sum() == 1
     depth = scene.fluid_surface.max()
-    assert S[st.P, pb][0] == pytest.approx(1000 * G * depth, rel=0.02)
+    assert S[st.P, pb][0] == pytest.approx(1000 * G * (depth - S[st.Z, pb][0]), rel=0.02)
 
 
 def test_dynamic_boundary_still_tank_stays_still():
     """Coarse (8 rows of water): the paper's scheme has a top row sunk by 0.3 dx on its wall
     springs and an rms speed of 0.037 sqrt(g d) after 1 s; the dynamic boundary keeps the surface
     where it started and the rms speed at about 0.01 sqrt(g d)."""
-    case, m = tank(spacing=0.05, depth=0.4)
+    case, m = tank(spacing=0.05, depth=0.4, boundary="dynamic")
     top0 = m.S[st.Z, m.S[st.KIND] == st.FLUID].max()
     res = m.advance(1.0, 100_000)
     assert res.ok and m.t == pytest.approx(1.0)
@@ -398,7 +404,7 @@ def test_free_fall_is_exact_with_every_integrator(integrator):
     force (second order), and land on t_stop."""
     case = case_from_dict({
         "name": "f",
-        "fluid": {"spacing": 0.05, "blocks": [{"x": [0.375, 0.425], "z": [0.475, 0.525]}]},
+        "fluid": {"spacing": 0.05, "blocks": [{"x": [0.4, 0.45], "z": [0.5, 0.55]}]},
         "geometry": {"walls": [[[0.0, 1.0], [0.0, 0.0], [1.0, 0.0], [1.0, 1.0]]]},
         "time": {"end": 0.2}, "sph": {"scheme": "modern", "integrator": integrator}})
     m = build_model(case, build_scene(case))
@@ -430,12 +436,14 @@ def test_breakwater_layers_lie_in_the_solid_with_normals_out_of_it(slope):
     d = np.min(np.hypot(scene.fluid_x[:, None] - fixed[None, :, 0],
                         scene.fluid_z[:, None] - fixed[None, :, 1]), axis=1)
     assert d.min() > 0.85 * dx
-    # face particles: inside or on the solid, normals pointing out of it
+    # the face's first row: in the solid, half a spacing behind the face, normals pointing out
+    # of it (half a spacing in front of the face along the normal is water)
     poly = scene.breakwater
     face = geo.distance_to_segments(fixed[:, 0], fixed[:, 1], np.array([[*poly[0], *poly[1]]]))
-    on_face = (face < 1e-9) & (fixed[:, 1] > 0.05) & (fixed[:, 1] < 0.35)
+    on_face = (np.abs(face - 0.5 * dx) < 1e-9) & (fixed[:, 1] > 0.05) & (fixed[:, 1] < 0.35)
     assert on_face.sum() > 3
-    probe = fixed[on_face] + 0.5 * dx * normals[on_face]
+    assert geo.inside_polygon(fixed[on_face, 0], fixed[on_face, 1], poly).all()
+    probe = fixed[on_face] + dx * normals[on_face]
     assert not geo.inside_polygon(probe[:, 0], probe[:, 1], poly).any()
 
 
@@ -447,7 +455,8 @@ def test_contact_guard_acts_only_on_a_particle_about_to_pass_an_mdbc_wall():
 
     _, m = tank(boundary="mdbc")
     S, prm, dx = m.S, m.prm, m.physics.spacing
-    assert prm[pm.GUARD_R0] == pytest.approx(0.6 * dx) and tank()[1].prm[pm.GUARD_R0] == 0.0
+    assert prm[pm.GUARD_R0] == pytest.approx(0.6 * dx)
+    assert tank(boundary="dynamic")[1].prm[pm.GUARD_R0] == 0.0
 
     def rates(guard):
         p = prm.copy()

@@ -46,10 +46,18 @@ def test_wall_parts_in_the_swept_region_are_no_walls():
 
 def test_the_watch_ignores_the_wall_under_the_paddle():
     case, scene, model = _model(flap_tank(end=0.1))
-    watch = StabilityWatch(model, scene.segments, case.geometry.wavemaker.top_z)
-    on_line = (watch.segments[:, 0] == 0) & (watch.segments[:, 2] == 0)
-    assert not on_line.any()
-    assert len(watch.segments) == 2  # the bed and the right wall
+    dx, hinge = scene.spacing, case.geometry.wavemaker.hinge_z
+    watch = StabilityWatch(model, scene.leak_lines, case.geometry.wavemaker.top_z, 0.5 * dx)
+    # the leak lines are layer 0, half a spacing behind the faces: the left wall's runs up
+    # the paddle's first row at rest (x = -dx/2), where the paddle replaces it; only its
+    # stub below the hinge, where it meets the bed's row at the corner, may stay
+    segs = watch.segments
+    on_line = np.isclose(segs[:, 0], -0.5 * dx) & np.isclose(segs[:, 2], -0.5 * dx)
+    assert not (on_line & (np.maximum(segs[:, 1], segs[:, 3]) > hinge + 1e-9)).any()
+    # the bed and the right wall, whole
+    others = segs[~on_line]
+    assert len(others) == 2
+    assert others == pytest.approx(scene.leak_lines[1:])
 
 
 @pytest.mark.parametrize("kind", ["flap", "piston"])
@@ -57,15 +65,23 @@ def test_the_paddle_line_follows_the_motion(kind):
     data = flap_tank(end=0.1)
     data["geometry"]["wavemaker"]["type"] = kind
     case, _, model = _model(data)
-    line = PaddleLine(model.prm, case.geometry.wavemaker.top_z)
+    dx = case.fluid.spacing
+    # the paddle's first row lies half a spacing behind its face (the rest line x = 0): the
+    # line drawn that far behind the face runs through it as the paddle moves
+    line = PaddleLine(model.prm, case.geometry.wavemaker.top_z, 0.5 * dx)
+    face = PaddleLine(model.prm, case.geometry.wavemaker.top_z)
     S = model.S
-    on = np.flatnonzero((S[KIND] == PADDLE) & (S[XR] == 0.0))  # the rest line's particles
+    on = np.flatnonzero((S[KIND] == PADDLE) & np.isclose(S[XR], -0.5 * dx))  # the first row
+    assert on.size > 10
     for t in (0.3, 0.9, 2.7):  # ramping up, leaning back, full stroke
         move_paddle(S, S.shape[1], model.prm, t)
         x, z = S[X, on], S[Z, on]
-        inner = z < z.max() - 1e-6  # the top particle sits at the line's end
+        # the top and bottom particles sit at the line's ends (the hinge's row in the flap's
+        # frame): a point moved off them sideways may leave the line's height
+        inner = (z < z.max() - 1e-6) & (z > z.min() + 1e-6)
         assert not line.behind(x[inner] + 0.005, z[inner], t).any()
         assert line.behind(x[inner] - 0.005, z[inner], t).all()
+        assert face.behind(x[inner] + 0.005, z[inner], t).all()  # the row is behind the face
 
 
 def test_a_flap_on_the_tank_wall_keeps_its_water(tmp_path):
@@ -107,7 +123,11 @@ def test_the_facing_is_inferred_and_resolved(make_case):
     explicit = make_case(small_flume(-1.0, facing="-x"))
     assert explicit == case
     scene = build_scene(case)
-    assert scene.fluid_x.max() < 0 and scene.paddle[:, 0] == pytest.approx(0.0)
+    # the paddle's rows lie behind its face x = 0, towards +x: the first half a spacing
+    dx = case.fluid.spacing
+    first = scene.paddle[:, 0] < dx
+    assert first.any() and scene.paddle[first, 0] == pytest.approx(0.5 * dx)
+    assert scene.fluid_x.max() < 0 and scene.paddle[:, 0].min() == pytest.approx(0.5 * dx)
 
 
 def test_a_breakwater_needs_a_paddle_facing_plus_x():

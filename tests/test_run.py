@@ -25,9 +25,12 @@ def _model(data):
 
 def test_still_tank_stays_still():
     """After the Lennard-Jones walls settle, the water is at rest and hydrostatic."""
-    # depth 0.475 = 9.5 dx: the lattice's top row of cells ends exactly at the still level
-    depth, z_gauge, dx = 0.475, 0.1, 0.05
-    model, _ = _model(tank_dict(spacing=dx, depth=depth))
+    # depth 0.5 = 10 dx: the lattice's 10 rows z = (j + 1/2) dx, j = 0..9, hold exactly the
+    # water asked for, the top row of cells ending at the still level
+    depth, z_gauge, dx = 0.5, 0.1, 0.05
+    model, scene = _model(tank_dict(spacing=dx, depth=depth))
+    assert scene.n_fluid == 20 * 10
+    assert np.max(scene.fluid_z) == pytest.approx(depth - 0.5 * dx, abs=1e-12)
     sample = model.gauge_sampler([0.5, 0.5], [z_gauge, dx], ["pressure", "surface"], 1.2,
                                  0.25 * dx)
     assert sample()[1, 0] == pytest.approx(depth, abs=0.01 * dx)
@@ -42,9 +45,14 @@ def test_still_tank_stays_still():
     speed = np.hypot(p["u"][fluid], p["w"][fluid])
     assert speed.max() / np.sqrt(G * depth) < 0.1
     assert np.sqrt(np.mean(speed ** 2)) / np.sqrt(G * depth) < 0.03
-    # nobody went through a wall: fluid stays inside the tank, clear of the wall rows
-    assert p["x"][fluid].min() > 0.5 * dx and p["x"][fluid].max() < 1.0 - 0.5 * dx
-    assert p["z"][fluid].min() > 0.5 * dx
+    # nobody went through a wall: fluid stays inside the tank, clear of the wall rows (the one
+    # row of the paper's walls lies dx / 2 behind each wall face: x = -dx/2, 1 + dx/2, z = -dx/2;
+    # the fluid, which starts r0 = dx from them, stays over dx / 2 off them)
+    wall_x, wall_z = p["x"][p["kind"] == 1], p["z"][p["kind"] == 1]
+    assert wall_x.min() == pytest.approx(-0.5 * dx) and wall_x.max() == pytest.approx(1 + 0.5 * dx)
+    assert wall_z.min() == pytest.approx(-0.5 * dx)
+    assert p["x"][fluid].min() > 0.0 and p["x"][fluid].max() < 1.0
+    assert p["z"][fluid].min() > 0.0
     # the water settles onto the springy wall layer: the surface drops by under a spacing
     level = np.mean(levels)
     assert depth - dx < level < depth

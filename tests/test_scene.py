@@ -1,9 +1,16 @@
 """Tests of csph_cli.scene: boundary rows, the wet lattice and the geometric errors.
 
-Expected counts are worked out from the rules in layout.py's docstring: a square lattice of
-spacing dx aligned with the paddle (or the leftmost wall) in x and with z = 0; a node is filled
-when its dx-square cell lies below the still level (or inside a block) and kept when it is at
-least GAP = 0.9 dx from every boundary line, in front of the paddle and outside the breakwater.
+Expected counts are worked out from the rules in layout.py's docstring: a case's lines are the
+wall faces; the fluid fills a square lattice of spacing dx whose nodes lie half a spacing off the
+paddle (or the leftmost wall) in x and off z = 0, x = x0 + (i + 1/2) dx, z = (j + 1/2) dx; a node
+is filled when its dx-square cell lies below the still level (or inside a block), z + dx/2 <=
+depth, and kept when it is at least GAP = 0.4 dx from every boundary line, in front of the paddle
+and outside the breakwater. So a still tank of depth d holds d / dx rows: exactly the water asked.
+
+Boundary particles (layers.py) lie behind the lines: layer k is the line moved (k + 1/2) dx into
+the solid and lengthened as far at both ends; the paper's Lennard-Jones walls used here
+(`scheme: paper`) are layer 0 alone, one row half a spacing behind each face. The paddle's row
+lies half a spacing behind its line, from the hinge to top_z, not lengthened.
 """
 
 from __future__ import annotations
@@ -16,7 +23,7 @@ import pytest
 from csph_cli.case import case_from_dict
 from csph_cli.scene import SceneError, build_scene
 
-GAP = 0.9
+GAP = 0.4
 TANK = [[0.0, 0.8], [0.0, 0.0], [1.0, 0.0], [1.0, 0.8]]
 
 
@@ -63,6 +70,30 @@ def polyline(points):
     return [(*points[i], *points[i + 1]) for i in range(len(points) - 1)]
 
 
+def row_behind(seg, into_solid, back, grow=None):
+    """The segment moved `back` along the unit normal into_solid and lengthened `grow` (back
+    unless given) at both ends: a boundary row behind a face (layer 0 at back = dx / 2)."""
+    grow = back if grow is None else grow
+    x1, z1, x2, z2 = seg
+    length = math.hypot(x2 - x1, z2 - z1)
+    tx, tz = (x2 - x1) / length, (z2 - z1) / length
+    nx, nz = into_solid
+    return (x1 + back * nx - grow * tx, z1 + back * nz - grow * tz,
+            x2 + back * nx + grow * tx, z2 + back * nz + grow * tz)
+
+
+def gap_along(segs, pts, n=401):
+    """Largest distance from a point of the segments to the nearest of pts."""
+    t = np.linspace(0, 1, n)
+    worst = 0.0
+    for x1, z1, x2, z2 in segs:
+        px, pz = x1 + t * (x2 - x1), z1 + t * (z2 - z1)
+        gap = np.min(np.hypot(px[:, None] - pts[None, :, 0], pz[:, None] - pts[None, :, 1]),
+                     axis=1)
+        worst = max(worst, float(np.max(gap)))
+    return worst
+
+
 def cot(slope):
     return {"vertical": 0.0, "1:2": 0.5, "2:1": 2.0}[slope]
 
@@ -82,18 +113,37 @@ def flume_lines(slope):
             (TOE, 0.0, top, CREST), (top, CREST, BACK, CREST)]
 
 
+def flume_rows(slope, dx, grow=None):
+    """Layer 0 of the fixed lines (bed, face, crest): dx / 2 behind each, into the solid, and
+    lengthened dx / 2 (or grow) at both ends."""
+    bed, _paddle, face, crest = flume_lines(slope)
+    c = cot(slope)
+    into_face = (1.0 / math.hypot(1.0, c), -c / math.hypot(1.0, c))  # right of toe -> top
+    return [row_behind(bed, (0.0, -1.0), 0.5 * dx, grow),
+            row_behind(face, into_face, 0.5 * dx, grow),
+            row_behind(crest, (0.0, -1.0), 0.5 * dx, grow)]
+
+
+def in_the_water(slope, x, z):
+    """Strictly on the fluid's side of the bed, face and crest (above the bed, seaward of the
+    face or above the crest)."""
+    x, z = np.asarray(x, float), np.asarray(z, float)
+    return (z > 1e-12) & ((x < face_x(slope, z) - 1e-12) | (z > CREST + 1e-12))
+
+
 # --------------------------------------------------------------------------- 1. still tank
 def test_still_tank_fluid_count_and_gap():
     dx = 0.05
     s = build_scene(tank_case(dx, 0.5))
-    # x nodes k dx in [0.9 dx, 1 - 0.9 dx]: k = 1..19; z nodes: j dx >= 0.9 dx and
-    # j dx + dx / 2 <= 0.5: j = 1..9.  19 * 9 = 171.
-    assert s.n_fluid == 171
-    k = np.round(s.fluid_x / dx)
-    j = np.round(s.fluid_z / dx)
-    assert np.allclose(s.fluid_x, k * dx, atol=1e-12) and np.allclose(s.fluid_z, j * dx, atol=1e-12)
+    # x nodes (i + 1/2) dx in [0.4 dx, 1 - 0.4 dx]: i = 0..19; z nodes (j + 1/2) dx >= 0.4 dx
+    # with (j + 1) dx <= 0.5: j = 0..9.  20 * 10 = 200: the 1 m x 0.5 m of water asked for.
+    assert s.n_fluid == 200
+    k = np.round(s.fluid_x / dx - 0.5)
+    j = np.round(s.fluid_z / dx - 0.5)
+    assert np.allclose(s.fluid_x, (k + 0.5) * dx, atol=1e-12)
+    assert np.allclose(s.fluid_z, (j + 0.5) * dx, atol=1e-12)
     assert set(zip(k.astype(int), j.astype(int), strict=True)) == {
-        (a, b) for a in range(1, 20) for b in range(1, 10)}
+        (a, b) for a in range(0, 20) for b in range(0, 10)}
     assert np.min(seg_distance(s.fluid_x, s.fluid_z, polyline(TANK))) >= GAP * dx - 1e-12
     assert s.still_level == 0.5 and np.all(s.fluid_surface == 0.5)
     assert s.wave_height == 0.0 and s.paddle.shape == (0, 2)
@@ -102,29 +152,41 @@ def test_still_tank_fluid_count_and_gap():
 @pytest.mark.parametrize("dx,depth", [(0.04, 0.5), (0.03, 0.41), (0.025, 0.3)])
 def test_still_tank_count_follows_the_rules(dx, depth):
     s = build_scene(tank_case(dx, depth))
-    nx = sum(1 for i in range(-2, 60) if GAP * dx - 1e-12 <= i * dx <= 1.0 - GAP * dx + 1e-12)
+    # (0.04, 0.5): 25 x 12 = 300; (0.03, 0.41): 33 x 13 = 429; (0.025, 0.3): 40 x 12 = 480
+    nx = sum(1 for i in range(-2, 60)
+             if GAP * dx - 1e-12 <= (i + 0.5) * dx <= 1.0 - GAP * dx + 1e-12)
     nz = sum(1 for j in range(-2, 60)
-             if j * dx >= GAP * dx - 1e-12 and j * dx + 0.5 * dx <= depth + 1e-9 * dx)
+             if (j + 0.5) * dx >= GAP * dx - 1e-12 and (j + 1) * dx <= depth + 1e-9 * dx)
     assert s.n_fluid == nx * nz
+    assert s.n_fluid == {0.04: 300, 0.03: 429, 0.025: 480}[dx]
 
 
 def test_still_tank_wall_particles():
     dx = 0.05
     s = build_scene(tank_case(dx, 0.5))
     b = s.fixed
+    # the one row of the paper's walls: each wall moved dx / 2 away from the water (x = -dx/2,
+    # z = -dx/2, x = 1 + dx/2) and lengthened dx / 2 at both ends, so the corners are filled
+    left, bed, right = polyline(TANK)
+    rows = [row_behind(left, (-1.0, 0.0), 0.5 * dx), row_behind(bed, (0.0, -1.0), 0.5 * dx),
+            row_behind(right, (1.0, 0.0), 0.5 * dx)]
+    assert np.allclose(s.leak_lines, rows, atol=1e-12)
+    assert np.max(seg_distance(b[:, 0], b[:, 1], rows)) < 1e-12  # on the rows
     d = seg_distance(b[:, 0], b[:, 1], polyline(TANK))
-    assert np.max(d) < 1e-12  # on the walls
-    # 0.8 / dx + 1 per side wall, 1 / dx + 1 on the bed, two shared corners
-    assert b.shape[0] == 17 + 21 + 17 - 2
+    # half a spacing behind the walls (the two bed corners and the two lengthened tops lie
+    # diagonally off a wall's end), none on the water's side
+    assert np.all((np.abs(d - 0.5 * dx) < 1e-12) | (np.abs(d - math.sqrt(0.5) * dx) < 1e-12))
+    assert np.all((b[:, 0] < 0.0) | (b[:, 0] > 1.0) | (b[:, 1] < 0.0))
+    assert np.sum(np.abs(d - 0.5 * dx) > 1e-12) == 4
+    # 0.85 / dx + 1 per side wall, 1.05 / dx + 1 on the bed, two shared corners
+    assert b.shape[0] == 18 + 22 + 18 - 2
     nn = np.hypot(b[:, None, 0] - b[None, :, 0], b[:, None, 1] - b[None, :, 1])
     np.fill_diagonal(nn, np.inf)
     assert np.allclose(nn.min(axis=1), dx, rtol=1e-9)
-    # the walls are covered: no stretch longer than ~dx without a particle
-    t = np.linspace(0, 1, 401)
-    for x1, z1, x2, z2 in polyline(TANK):
-        px, pz = x1 + t * (x2 - x1), z1 + t * (z2 - z1)
-        gap = np.min(np.hypot(px[:, None] - b[None, :, 0], pz[:, None] - b[None, :, 1]), axis=1)
-        assert np.max(gap) <= 0.5 * dx + 1e-12
+    # the walls are covered: no stretch of the row longer than ~dx without a particle, so no
+    # point of a wall face is farther than the diagonal sqrt(1/2) dx from one
+    assert gap_along(rows, b) <= 0.5 * dx + 1e-12
+    assert gap_along(polyline(TANK), b) <= math.sqrt(0.5) * dx + 1e-12
 
 
 def test_still_tank_box_contains_walls_with_margin():
@@ -150,8 +212,9 @@ def test_flume_fluid_outside_solid_and_behind_nothing(slope):
     assert np.all(x < face_x(slope, z))  # seaward of the face
     assert np.min(seg_distance(x, z, flume_lines(slope))) >= GAP * dx - 1e-12
     assert np.all(z + 0.5 * dx <= DEPTH + 1e-12)
-    assert np.allclose(x / dx, np.round(x / dx), atol=1e-9)  # aligned with the paddle
-    assert np.allclose(z / dx, np.round(z / dx), atol=1e-9)  # and with the bed
+    # aligned with the paddle and the bed: nodes half a spacing off them
+    assert np.allclose(x / dx - 0.5, np.round(x / dx - 0.5), atol=1e-9)
+    assert np.allclose(z / dx - 0.5, np.round(z / dx - 0.5), atol=1e-9)
 
 
 @pytest.mark.parametrize("slope", SLOPES)
@@ -160,16 +223,19 @@ def test_flume_fluid_fills_up_to_the_face(slope):
     dx = 0.02
     s = build_scene(flume_case(slope, dx))
     x, z = s.fluid_x, s.fluid_z
-    rows = [j for j in range(1, 100) if j * dx + 0.5 * dx <= DEPTH + 1e-12]
-    assert sorted(set(np.round(z / dx).astype(int))) == rows
+    # rows z = (j + 1/2) dx with (j + 1) dx <= DEPTH: j = 0..14, DEPTH / dx = 15 rows
+    rows = [j for j in range(0, 100) if (j + 1) * dx <= DEPTH + 1e-12]
+    assert rows == list(range(15))
+    assert sorted(set(np.round(z / dx - 0.5).astype(int))) == rows
     sin_a = 1.0 / math.hypot(1.0, cot(slope))
     for j in rows:
-        zj = j * dx
-        # largest lattice x with (face_x - x) sin(angle) >= GAP dx
-        k_max = math.floor((face_x(slope, zj) - GAP * dx / sin_a) / dx + 1e-9)
+        zj = (j + 0.5) * dx
+        # columns x = (i + 1/2) dx from i = 0 (half a spacing off the paddle) to the largest
+        # with (face_x - x) sin(angle) >= GAP dx
+        k_max = math.floor((face_x(slope, zj) - GAP * dx / sin_a) / dx - 0.5 + 1e-9)
         xr = np.sort(x[np.abs(z - zj) < 1e-9])
-        assert np.allclose(xr, dx * np.arange(1, k_max + 1), atol=1e-9), (slope, zj)
-    top = rows[-1] * dx
+        assert np.allclose(xr, dx * (np.arange(0, k_max + 1) + 0.5), atol=1e-9), (slope, zj)
+    top = (rows[-1] + 0.5) * dx
     if slope == "2:1":  # the wet region runs up the gentle slope, well beyond the toe
         assert x.max() > TOE + 0.8 * cot(slope) * top
         assert np.sum(x > TOE) > 50
@@ -180,27 +246,43 @@ def test_flume_boundary_particles(slope):
     dx = 0.02
     s = build_scene(flume_case(slope, dx))
     b = s.fixed
-    assert not np.any(solid_interior(slope, b[:, 0], b[:, 1]))
-    # every fixed particle lies on a boundary line (bed, face or crest)
+    # every fixed particle lies on layer 0 of a fixed line (bed, face or crest): the line moved
+    # dx / 2 into the solid, lengthened dx / 2 at its ends; those are the scene's leak lines
+    rows = flume_rows(slope, dx)
+    assert np.allclose(s.leak_lines, rows, atol=1e-12)
+    assert np.max(seg_distance(b[:, 0], b[:, 1], rows)) < 1e-12
+    # behind the lines means on the side away from the fluid: no fixed particle in the water
+    # (above the bed and seaward of the face or above the crest), the rows' lengthened ends
+    # included
+    wet = in_the_water(slope, b[:, 0], b[:, 1])
+    assert not np.any(wet), (slope, b[wet].tolist())
+    # inside the solid only that one row: none deeper than dx / 2 behind the face or crest
     lines = flume_lines(slope)
-    fixed_lines = [lines[0], lines[2], lines[3]]
-    assert np.max(seg_distance(b[:, 0], b[:, 1], fixed_lines)) < 1e-12
-    # face and crest are covered every ~dx
-    for x1, z1, x2, z2 in fixed_lines[1:]:
+    inside = solid_interior(slope, b[:, 0], b[:, 1])
+    assert np.any(inside)
+    assert np.max(seg_distance(b[inside, 0], b[inside, 1], lines[2:])) <= 0.5 * dx + 1e-12
+    # face and crest are covered every ~dx: along their rows, over the whole face and crest;
+    # at the convex corner where a sloped face meets the crest the two rows, laid apart, meet
+    # off each other's lattice and the merge of close points leaves up to 0.6 dx there
+    corner = np.array([face_x(slope, CREST), CREST])
+    for seg in flume_rows(slope, dx, grow=0.0)[1:]:
         t = np.linspace(0, 1, 200)
-        px, pz = x1 + t * (x2 - x1), z1 + t * (z2 - z1)
-        gap = np.min(np.hypot(px[:, None] - b[None, :, 0], pz[:, None] - b[None, :, 1]), axis=1)
-        assert np.max(gap) <= 0.55 * dx, (slope, x1, z1)
+        pts = np.column_stack([seg[0] + t * (seg[2] - seg[0]), seg[1] + t * (seg[3] - seg[1])])
+        gap = np.min(np.hypot(pts[:, None, 0] - b[None, :, 0], pts[:, None, 1] - b[None, :, 1]),
+                     axis=1)
+        at_corner = np.hypot(*(pts - corner).T) < 1.5 * dx
+        assert gap[~at_corner].max() <= 0.55 * dx, (slope, seg)
+        assert gap.max() <= 0.6 * dx, (slope, seg)
     nn = np.hypot(b[:, None, 0] - b[None, :, 0], b[:, None, 1] - b[None, :, 1])
     np.fill_diagonal(nn, np.inf)
     assert nn.min() >= 0.5 * dx - 1e-12 and nn.min(axis=1).max() <= 1.1 * dx
-    # the paddle: a row on x = 0 from the hinge (0) to the top (0.6), spacing dx; no wall
-    # particle doubles it
+    # the paddle: a row half a spacing behind its line, x = -dx/2, from the hinge (0) to the
+    # top (0.6), spacing dx; no wall particle doubles it
     p = s.paddle
-    assert np.allclose(p[:, 0], 0.0) and p[:, 1].min() == 0.0 and p[:, 1].max() == 0.6
-    assert np.allclose(np.diff(np.sort(p[:, 1])), dx)
+    assert np.allclose(p[:, 0], -0.5 * dx) and p[:, 1].min() == 0.0 and p[:, 1].max() == 0.6
+    assert p.shape[0] == 31 and np.allclose(np.diff(np.sort(p[:, 1])), dx)
     assert np.min(np.hypot(b[:, None, 0] - p[None, :, 0], b[:, None, 1] - p[None, :, 1])) \
-        >= 0.5 * dx
+        >= 0.5 * dx - 1e-12
     assert s.wave_height == 0.03 and s.still_level == DEPTH
 
 
@@ -225,8 +307,9 @@ def test_block_only_case():
     walls = [[0.0, 1.0], [0.0, 0.0], [2.0, 0.0], [2.0, 1.0]]
     s = build_scene(tank_case(dx, None, walls=walls, blocks=[{"x": [0.0, 0.6], "z": [0.0, 0.4]}]))
     x, z = s.fluid_x, s.fluid_z
-    # x: k = 1..11 (cell inside [0, 0.6], >= 0.9 dx off the wall); z: j = 1..7
-    assert s.n_fluid == 11 * 7
+    # x = (i + 1/2) dx: i = 0..11 (cell inside [0, 0.6], >= 0.4 dx off the wall);
+    # z = (j + 1/2) dx: j = 0..7 (cell below 0.4): the block's 0.6 x 0.4 exactly
+    assert s.n_fluid == 12 * 8
     assert np.all(x - 0.5 * dx >= -1e-12) and np.all(x + 0.5 * dx <= 0.6 + 1e-12)
     assert np.all(z + 0.5 * dx <= 0.4 + 1e-12)
     assert s.still_level == 0.4 and np.all(s.fluid_surface == 0.4)
@@ -240,7 +323,9 @@ def test_depth_plus_block():
     left = s.fluid_x < 0.6
     assert np.all(s.fluid_surface[left] == 0.6)
     assert np.all(s.fluid_surface[~left] == 0.2) and np.all(z[~left] + 0.5 * dx <= 0.2 + 1e-12)
-    assert np.sum(left) == 11 * 11 and np.sum(~left) == (39 - 11) * 3
+    # 40 columns i = 0..39 in the 2 m tank: 12 in the block (0.6 high: 12 rows), the other
+    # 28 under 0.2 (4 rows)
+    assert np.sum(left) == 12 * 12 and np.sum(~left) == (40 - 12) * 4
 
 
 # --------------------------------------------------------------------------- 4. errors
@@ -273,7 +358,7 @@ def test_too_many_lattice_nodes_fails_fast(monkeypatch):
     def never(*args, **kwargs):
         raise AssertionError("particles laid out before the node count was checked")
 
-    monkeypatch.setattr(layout, "_fixed_particles", never)
+    monkeypatch.setattr(layout, "layered_boundary", never)
     monkeypatch.setattr(layout, "_wet_lattice", never)
     msg = one_line_error(flume_case("2:1", spacing=1e-4), "fluid.spacing")
     assert "5e+07" in msg
@@ -286,12 +371,14 @@ def test_block_outside_walls():
 
 @pytest.mark.parametrize("depth", [0.49, 0.5])
 def test_water_just_below_the_wall_top(depth):
-    # walls 0.5 high, dx 0.04: x nodes k = 1..24, z nodes j dx + 0.02 <= depth
+    # walls 0.5 high, dx 0.04: x nodes (i + 1/2) dx, i = 0..24; z nodes (j + 1/2) dx with
+    # (j + 1) dx <= depth: j = 0..11 for both depths (12 rows, 25 * 12 = 300)
     dx = 0.04
     walls = [[0.0, 0.5], [0.0, 0.0], [1.0, 0.0], [1.0, 0.5]]
     s = build_scene(tank_case(dx, depth, walls=walls))
-    nz = sum(1 for j in range(1, 20) if j * dx + 0.5 * dx <= depth + 1e-9)
-    assert s.n_fluid == 24 * nz
+    nz = sum(1 for j in range(0, 20) if (j + 1) * dx <= depth + 1e-9)
+    assert nz == 12
+    assert s.n_fluid == 25 * nz
 
 
 def test_collinear_segments_that_do_not_overlap_do_not_cross():

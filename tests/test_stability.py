@@ -24,7 +24,7 @@ def _setup(data):
 
 def test_a_particle_through_the_bed_is_caught_as_a_leak():
     case, scene, model = _setup(tank_dict(spacing=0.05, end=0.02))
-    watch = StabilityWatch(model, scene.segments)
+    watch = StabilityWatch(model, scene.leak_lines)
     sim = Simulation(model, 0.02, [watch])
     sim.run()
     assert watch.leaked_ids == []
@@ -32,8 +32,14 @@ def test_a_particle_through_the_bed_is_caught_as_a_leak():
     fluid = np.flatnonzero(S[KIND] == FLUID)
     victim = fluid[np.argmin(S[Z, fluid])]
     victim_id = int(S[ID, victim])
-    S[Z, victim] = -0.02  # below the bed line: it crossed it since the last look
+    dx = scene.spacing
+    # behind the bed's face (z = 0) but in front of its first row (z = -dx/2): it presses on
+    # the boundary, it has not gone through it
+    S[Z, victim] = -0.4 * dx
     S[W, victim] = -1.0
+    watch(sim)
+    assert watch.leaked_ids == [] and S[KIND, victim] == FLUID
+    S[Z, victim] = -0.6 * dx  # behind the first row: it crossed it since the last look
     watch(sim)
     assert watch.leaked_ids == [victim_id]
     assert S[KIND, np.flatnonzero(S[ID] == victim_id)[0]] == RETIRED
@@ -70,7 +76,8 @@ def test_dynamic_boundary_energy_closes_the_budget_of_an_inviscid_sloshing():
     inviscid sloshing stays within 2 % of the energy set in motion at every sample (the
     fluid's alone swings by 3.5 % as the water presses on the walls and lets go)."""
     rows, total, released = _sloshing_budget(
-        0.04, 0.6, {"scheme": "modern", "nu": 0.0, "density_diffusion": None})
+        0.04, 0.6, {"scheme": "modern", "boundary": "dynamic", "nu": 0.0,
+                    "density_diffusion": None})
     wall = np.asarray(rows)[:, 4]
     assert wall.max() > wall.min() + 0.02 * released  # the walls store energy
     assert np.abs(total - total[0]).max() < 0.02 * released
@@ -105,7 +112,7 @@ def test_verdicts():
 def test_fluid_out_of_the_domain_is_sorted_by_its_path():
     """Through a wall line: escaped (lost); over the walls: overtopping (not lost)."""
     case, scene, model = _setup(tank_dict(spacing=0.05, end=0.02))
-    watch = StabilityWatch(model, scene.segments)
+    watch = StabilityWatch(model, scene.leak_lines)
     sim = Simulation(model, 0.02, [watch])
     sim.run()
     S = model.S
@@ -129,7 +136,7 @@ def test_fluid_out_of_the_box_behind_the_paddle_is_a_leak():
     data = flume_dict(spacing=0.05, end=0.02)
     data["geometry"]["wavemaker"]["top_z"] = 0.8
     case, scene, model = _setup(data)
-    watch = StabilityWatch(model, scene.segments)
+    watch = StabilityWatch(model, scene.leak_lines)
     sim = Simulation(model, 0.02, [watch])
     sim.run()
     S = model.S

@@ -66,6 +66,11 @@ class Block(_Model):
         return self
 
 
+class Settle(_Model):
+    time: Annotated[float, Strict(), Field(gt=0, le=600)]  # s of relaxation before t = 0
+    rate: Annotated[float, Strict(), Field(gt=0, le=1000)] = 10.0  # 1/s: u, w *= exp(-rate dt)
+
+
 class Fluid(_Model):
     spacing: Pos
     depth: Pos | None = None
@@ -74,6 +79,8 @@ class Fluid(_Model):
     # each particle moved off its lattice node by up to this fraction of dx in x and z (a fixed
     # seed, so runs repeat): a diagnostic against effects of the square start lattice
     jitter: Annotated[float, Strict(), Field(ge=0, le=0.25)] = 0.0
+    # a relaxed start: the scene at rest, its fluid's velocities damped, before t = 0
+    settle: Settle | None = None
 
     @model_validator(mode="after")
     def _has_water(self) -> Fluid:
@@ -339,11 +346,20 @@ class Output(_Model):
     checkpoint_every: NonNeg = 0.0  # 0 = no checkpoints
 
 
+POINT_GAUGES = ("surface", "velocity", "pressure", "overtopping")
+WALL_GAUGES = ("force", "wall_pressure")  # read from the boundary particles (model/loads.py)
+
+
 class Gauge(_Model):
     name: Str
-    kind: Literal["surface", "velocity", "pressure", "overtopping"]
-    x: Num
+    kind: Literal["surface", "velocity", "pressure", "overtopping", "force", "wall_pressure"]
+    x: Num | None = None
     z: Num | None = None
+    # force: the part whose load is read, and the point the moment is taken about
+    part: Str | None = None
+    about: Point | None = None
+    # wall_pressure: the face over which the transducer averages (m); None: one spacing
+    diameter: Pos | None = None
 
     @field_validator("name")
     @classmethod
@@ -354,12 +370,18 @@ class Gauge(_Model):
         return v
 
     @model_validator(mode="after")
-    def _z_per_kind(self) -> Gauge:
-        if self.kind in ("surface", "overtopping") and self.z is not None:
-            raise _fail(f"not used by {self.kind} gauges", key="z", got=self.z,
-                        allowed="x only")
-        if self.kind in ("velocity", "pressure") and self.z is None:
-            raise _fail(f"required for {self.kind} gauges", key="z")
+    def _keys_per_kind(self) -> Gauge:
+        needs = {"surface": ("x",), "overtopping": ("x",), "velocity": ("x", "z"),
+                 "pressure": ("x", "z"), "wall_pressure": ("x", "z"), "force": ("part",)}[self.kind]
+        takes = {"wall_pressure": ("x", "z", "diameter"), "force": ("part", "about")}.get(
+            self.kind, needs)
+        for key in needs:
+            if getattr(self, key) is None:
+                raise _fail(f"required for {self.kind} gauges", key=key)
+        for key in ("x", "z", "part", "about", "diameter"):
+            if key not in takes and getattr(self, key) is not None:
+                raise _fail(f"not used by {self.kind} gauges", key=key, got=getattr(self, key),
+                            allowed=", ".join(takes))
         return self
 
 

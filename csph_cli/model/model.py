@@ -10,6 +10,7 @@ from .casualties import casualty_buffer
 from .cells import bin_particles, permute_carried
 from .eos import equation_of_state, equation_of_state_all, tait_density
 from .kernel import sigma_2d, sigma_wendland_2d
+from .loads import boundary_reactions
 from .loop_modern import PEC, PREDICTOR_CORRECTOR, SYMPLECTIC, advance_modern
 from .paddle import move_paddle
 from .probes import gauge_buffer, sample_points
@@ -245,6 +246,29 @@ class Model:
         prm[pm.ABS_Q], prm[pm.ABS_TAU] = a.quality, a.mean_periods * 2.0 * math.pi / omega
         prm[pm.ABS_LIMIT], prm[pm.ABS_SWL], prm[pm.ABS_ZLO] = a.limit, a.still_level, a.scan_from
 
+    def settle(self, duration: float, rate: float, chunk_steps: int = 2000) -> AdvanceResult:
+        """A relaxed start: run `duration` seconds with the paddle at rest and every fluid
+        velocity damped at `rate` (1/s, damping.py over the whole domain), so that the lattice's
+        start finds its equilibrium beside sloped faces and corners; then the fluid at rest
+        and the clock at t = 0. What it returns says whether it got there."""
+        keep = {k: float(self.prm[k]) for k in (pm.PAD_TYPE, pm.DAMP_A, pm.DAMP_B,
+                                                 pm.DAMP_RATE)}
+        self.prm[pm.PAD_TYPE] = pm.PADDLE_NONE  # the paddle stays where it stands at t = 0
+        x0 = float(self.prm[pm.XMIN])
+        self.set_damping_zone(x0 - 2.0, x0 - 1.0, rate)  # the full rate everywhere in the box
+        result = self.advance(duration, chunk_steps)
+        while result.ok and self.t < duration:
+            result = self.advance(duration, chunk_steps)
+        for k, v in keep.items():
+            self.prm[k] = v
+        fluid = self.S[KIND] == FLUID
+        self.S[U, fluid] = 0.0
+        self.S[W, fluid] = 0.0
+        self.t, self.step = 0.0, 0
+        self.dt_smallest = math.inf
+        self.paddle_work = 0.0
+        return result
+
     def set_damping_zone(self, start: float, end: float, rate: float) -> None:
         """Relax fluid velocities between start (nothing) and end (rate, 1/s): damping.py."""
         self.prm[pm.DAMP_A], self.prm[pm.DAMP_B], self.prm[pm.DAMP_RATE] = start, end, rate
@@ -327,6 +351,21 @@ class Model:
 
         def sample() -> np.ndarray:
             sample_points(self.S, self.prm, self.cstart, xs, zs, codes, z_hi, dz, out)
+            return out
+
+        return sample
+
+    def load_sampler(self, ids):
+        """A function returning (6, n_ids) rows Fx, Fz, x, z, u, w of the boundary particles
+        with these ids now (model/loads.py); the others' columns are left as they are."""
+        S = self.S
+        n_ids = int(S[ID].max()) + 1
+        wanted = np.zeros(n_ids, dtype=np.bool_)
+        wanted[np.asarray(ids, dtype=np.int64)] = True
+        out = np.zeros((6, n_ids))
+
+        def sample() -> np.ndarray:
+            boundary_reactions(self.S, self.n, self.prm, self.cstart, wanted, out)
             return out
 
         return sample

@@ -1,45 +1,86 @@
-"""SPH interpolation at fixed points, for gauges: Shepard-normalised fluid sums."""
+"""SPH interpolation at fixed points, for gauges: first-order corrected fluid sums, with the
+walls' share of the kernel taken out of the wet fraction that finds the surface."""
 
 import math
 
 import numpy as np
 
+from .boundary_mdbc import ghost_extrapolation
 from .cells import cell_coords, row_span
 from .jit import parallel, prange, serial
-from .kernel import cubic_w
-from .params import CELL_REACH, SIGMA, H
+from .kernel import cubic_grad_factor, cubic_w
+from .params import BOUNDARY, BOUNDARY_LJ, CELL_REACH, SIGMA, H
 from .state import FLUID, KIND, MASS, RETIRED, RHO, P, U, W, X, Z
 
 
 @serial
 def interpolate_at(S, prm, cstart, xp, zp):
-    """Kernel sum sum_b V_b W and Shepard averages of u, w, p at (xp, zp) over fluid b."""
+    """At (xp, zp): the wet fraction sum_f V W / (1 - sum_w V W) (the fluid's share of the
+    kernel that walls leave: 1 in water beside a wall as far from it) and u, w, p from the
+    fluid by the first-order corrected interpolation (Liu & Liu 2006; exact for linear
+    fields, so a support cut by a wall or the surface does not shift the reading), Shepard
+    averages where the fluid around does not fix a gradient (boundary_mdbc.py's test).
+    Lennard-Jones walls: the fluid's kernel sum and Shepard averages."""
     h, sigma = prm[H], prm[SIGMA]
     reach = int(prm[CELL_REACH])
     support2 = 4.0 * h * h
-    wsum = 0.0
-    us = 0.0
-    ws = 0.0
-    ps = 0.0
+    wall = 0.0
+    a00 = a01 = a02 = a10 = a11 = a12 = a20 = a21 = a22 = 0.0
+    bu0 = bu1 = bu2 = bw0 = bw1 = bw2 = bp0 = bp1 = bp2 = 0.0
     ix, iz = cell_coords(xp, zp, prm)
     for jz in range(iz - reach, iz + reach + 1):
         first, last = row_span(cstart, prm, ix, jz, reach)
         for b in range(first, last):
-            if S[KIND, b] != FLUID:
+            kind = S[KIND, b]
+            if kind == RETIRED:
                 continue
             dx = xp - S[X, b]
             dz = zp - S[Z, b]
             r2 = dx * dx + dz * dz
             if r2 >= support2:
                 continue
-            vw = S[MASS, b] / S[RHO, b] * cubic_w(math.sqrt(r2) / h, sigma)
-            wsum += vw
-            us += vw * S[U, b]
-            ws += vw * S[W, b]
-            ps += vw * S[P, b]
-    if wsum <= 0.0:
+            r = math.sqrt(r2)
+            v = S[MASS, b] / S[RHO, b]
+            w = v * cubic_w(r / h, sigma)
+            if kind != FLUID:
+                wall += w
+                continue
+            f = v * cubic_grad_factor(r / h, r, h, sigma)
+            gx, gz = f * dx, f * dz
+            ex, ez = -dx, -dz
+            a00 += w
+            a01 += ex * w
+            a02 += ez * w
+            a10 += gx
+            a11 += ex * gx
+            a12 += ez * gx
+            a20 += gz
+            a21 += ex * gz
+            a22 += ez * gz
+            u_b, w_b, p_b = S[U, b], S[W, b], S[P, b]
+            bu0 += u_b * w
+            bu1 += u_b * gx
+            bu2 += u_b * gz
+            bw0 += w_b * w
+            bw1 += w_b * gx
+            bw2 += w_b * gz
+            bp0 += p_b * w
+            bp1 += p_b * gx
+            bp2 += p_b * gz
+    if a00 <= 0.0:
         return 0.0, math.nan, math.nan, math.nan
-    return wsum, us / wsum, ws / wsum, ps / wsum
+    if int(prm[BOUNDARY]) == BOUNDARY_LJ:
+        # the paper's walls: eq. (10) carries the load in the rows next to them, so the
+        # water's pressure there is no field to extend; Shepard averages, as the paper's
+        return a00, bu0 / a00, bw0 / a00, bp0 / a00
+    wet = a00 / max(1.0 - wall, 0.2)  # a point inside the solid has no fluid share to find
+    u = ghost_extrapolation(a00, a01, a02, a10, a11, a12, a20, a21, a22, bu0, bu1, bu2, h,
+                            0.0, 0.0, 0.0, 0.0)
+    w = ghost_extrapolation(a00, a01, a02, a10, a11, a12, a20, a21, a22, bw0, bw1, bw2, h,
+                            0.0, 0.0, 0.0, 0.0)
+    p = ghost_extrapolation(a00, a01, a02, a10, a11, a12, a20, a21, a22, bp0, bp1, bp2, h,
+                            0.0, 0.0, 0.0, 0.0)
+    return wet, u, w, p
 
 
 @serial

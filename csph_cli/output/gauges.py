@@ -11,7 +11,7 @@ import xarray as xr
 
 from .atomic import atomic_path
 
-_KINDS = ("surface", "velocity", "pressure", "overtopping")
+_KINDS = ("surface", "velocity", "pressure", "overtopping", "force", "wall_pressure")
 
 
 def _where(x: float, z: float | None) -> str:
@@ -51,12 +51,33 @@ class GaugeWriter:
         self.global_attrs = {k: _netcdf_attr(v) for k, v in (attrs or {}).items()}
         self._var_attrs: dict[str, dict] = {}
         for g in gauges:
-            name, kind, x, z = g["name"], g["kind"], float(g["x"]), g.get("z")
+            name, kind, x, z = g["name"], g["kind"], g.get("x"), g.get("z")
+            x = None if x is None else float(x)
             z = None if z is None else float(z)
             if kind not in _KINDS:
                 raise ValueError(f"gauge {name!r}: kind must be one of {_KINDS}, got {kind!r}")
-            pos = {"gauge_x": x} if z is None else {"gauge_x": x, "gauge_z": z}
-            if kind == "surface":
+            pos = ({} if x is None else {"gauge_x": x}) | ({} if z is None else {"gauge_z": z})
+            if kind == "force":
+                part = g["part"]
+                x0, z0 = g.get("about") or (0.0, 0.0)
+                pos = {"part": part, "about_x": float(x0), "about_z": float(z0)}
+                specs = [
+                    (f"{name}_fx", "N/m", f"horizontal force of the water on {part}, per metre "
+                     "width"),
+                    (f"{name}_fz", "N/m", f"vertical force of the water on {part}, per metre "
+                     "width"),
+                    (f"{name}_m", "N m/m", f"moment of the water's force on {part} about "
+                     f"x={x0:g} m, z={z0:g} m, per metre width (counter-clockwise positive, x "
+                     "to the right, z up)"),
+                ]
+                if part == "paddle":
+                    specs.append((f"{name}_power", "W/m", "power the paddle puts into the "
+                                  "water, per metre width"))
+            elif kind == "wall_pressure":
+                pos["diameter"] = float(g["diameter"])
+                specs = [(f"{name}_p", "Pa", f"pressure on the wall at {_where(x, z)}, the mean "
+                          "over the transducer's face")]
+            elif kind == "surface":
                 specs = [(name, "m", f"free-surface elevation above still water at x={x:g} m")]
             elif kind == "overtopping":
                 specs = [(name, "m3/m", f"volume per metre width passed over x={x:g} m")]

@@ -54,9 +54,12 @@ class GaugeOutput:
 
     def __init__(self, writer: GaugeWriter, gauges: list[dict], model: Model, interval: float,
                  still_level: float, scan_from: list[float], z_top: float, scan_step: float,
-                 flush_wall: float = 5.0):
+                 flush_wall: float = 5.0, walls=None):
+        """gauges: the point gauges (model/probes.py); walls: the force and wall-pressure
+        gauges' sampler (run/wall_loads.py), or None."""
         self.writer = writer
         self.gauges = gauges
+        self.walls = walls
         self.interval = interval
         self.still = still_level
         zs = [scan_from[k] if g["kind"] == "surface" else g["z"] for k, g in enumerate(gauges)]
@@ -81,6 +84,8 @@ class GaugeOutput:
                 values[name + "_u"], values[name + "_w"] = raw[k, 0], raw[k, 1]
             else:
                 values[name + "_p"] = raw[k, 0]
+        if self.walls is not None:
+            values.update(self.walls.values())
         self.writer.append(sim.model.t, values)
         if time.perf_counter() - self._last_flush > self.flush_wall:
             self.flush()
@@ -290,7 +295,9 @@ class PaddleLine:
 
     arc_points = 17  # odd: the rest line is a corner of the flap's swept fan
 
-    def __init__(self, prm, top_z: float):
+    def __init__(self, prm, top_z: float, back: float = 0.0):
+        """back: how far behind the face `behind` draws its line (the first boundary row)."""
+        self.back = back
         self.flap = int(prm[pm.PAD_TYPE]) == pm.PADDLE_FLAP
         self.x0, self.low, self.top = prm[pm.PAD_X], prm[pm.PAD_HZ], top_z
         self.facing = -1.0 if prm[pm.PAD_DIR] < 0 else 1.0
@@ -299,27 +306,58 @@ class PaddleLine:
         self.amp, self.arm = prm[pm.PAD_AMP] + prm[pm.ABS_LIMIT], prm[pm.PAD_ARM]
 
     def swept(self) -> np.ndarray:
-        """Corners of the convex region the line sweeps: the flap's fan about its hinge, or
-        the piston's stroke by its height."""
+        """Corners of the convex region the face and the line `back` behind it sweep: the
+        flap's fan about its hinge, or the piston's stroke by its height."""
         length = self.top - self.low
+        back = -self.facing * self.back
         if self.flap:
             reach = math.asin(min(1.0, self.amp / self.arm))
             phi = np.linspace(-reach, reach, self.arc_points)
-            arc = np.column_stack([self.x0 + length * np.sin(phi), self.low + length * np.cos(phi)])
-            return np.vstack([[self.x0, self.low], arc])
-        x_lo, x_hi = self.x0 - self.amp, self.x0 + self.amp
+            c, s = np.cos(phi)[:, None], np.sin(phi)[:, None]
+            # rest offsets from the hinge: the face's top, the back line's foot and top
+            rest = np.array([[0.0, length], [back, 0.0], [back, length]])
+            turned = np.column_stack([rest[:, 0] * c + rest[:, 1] * s,
+                                      -rest[:, 0] * s + rest[:, 1] * c]).reshape(-1, 2)
+            pts = np.vstack([[0.0, 0.0], turned]) + [self.x0, self.low]
+            return convex_hull(pts)
+        x_lo = self.x0 - self.amp + min(back, 0.0)
+        x_hi = self.x0 + self.amp + max(back, 0.0)
         return np.array([[x_lo, self.low], [x_hi, self.low], [x_hi, self.top], [x_lo, self.top]])
 
     def behind(self, x, z, t: float) -> np.ndarray:
-        """Whether each point is on the far side of the line from the fluid, within its height."""
+        """Whether each point lies further behind the face than `back` (on the far side from
+        the fluid), within the paddle's height: in the paddle's own frame, turned back by the
+        flap's angle about its hinge."""
+        ex = excursion_now(self.prm, t)[0]
         if self.flap:
-            theta, _ = flap_angle(*excursion_now(self.prm, t), self.arm)
-            top = self.low + (self.top - self.low) * math.cos(theta)
-            x_line = self.x0 + self.facing * (z - self.low) * math.tan(theta)
+            theta, _ = flap_angle(ex, 0.0, self.arm)
+            ct, st = math.cos(theta), self.facing * math.sin(theta)
+            ox, oz = x - self.x0, z - self.low
+            rx, rz = ox * ct - oz * st, ox * st + oz * ct
         else:
-            top = self.top
-            x_line = self.x0 + self.facing * excursion_now(self.prm, t)[0]
-        return (z >= self.low) & (z <= top) & (self.facing * (x - x_line) < 0)
+            rx, rz = x - (self.x0 + self.facing * ex), z - self.low
+        return (rz >= 0.0) & (rz <= self.top - self.low) & (self.facing * rx < -self.back)
+
+
+def convex_hull(points: np.ndarray) -> np.ndarray:
+    """The corners of the convex hull of points, counter-clockwise (Andrew's monotone chain)."""
+    pts = sorted(map(tuple, np.round(points, 12)))
+    if len(pts) < 3:
+        return np.asarray(pts)
+
+    def cross(o, a, b):
+        return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
+
+    lower, upper = [], []
+    for p in pts:
+        while len(lower) >= 2 and cross(lower[-2], lower[-1], p) <= 0:
+            lower.pop()
+        lower.append(p)
+    for p in reversed(pts):
+        while len(upper) >= 2 and cross(upper[-2], upper[-1], p) <= 0:
+            upper.pop()
+        upper.append(p)
+    return np.asarray(lower[:-1] + upper[:-1])
 
 
 class PaddleTrack:
@@ -375,13 +413,16 @@ class StabilityWatch:
 
     interval = None
 
-    def __init__(self, model: Model, segments, paddle_top: float | None = None):
+    def __init__(self, model: Model, segments, paddle_top: float | None = None,
+                 paddle_back: float = 0.0):
+        """segments: the lines fluid must not cross (the scene's leak_lines, layer 0);
+        paddle_back: how far behind the paddle's face its first row lies."""
         self.model = model
         self.paddle = None
         if model.prm[pm.PAD_TYPE] != pm.PADDLE_NONE:
             if paddle_top is None:  # the rest height of the paddle's top row
                 paddle_top = float(model.S[ZR, model.S[KIND] == PADDLE].max())
-            self.paddle = PaddleLine(model.prm, paddle_top)
+            self.paddle = PaddleLine(model.prm, paddle_top, paddle_back)
             segments = outside_convex(np.asarray(segments, dtype=np.float64),
                                       self.paddle.swept())
         self.segments = segments

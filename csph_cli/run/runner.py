@@ -12,9 +12,11 @@ import numba
 
 from .. import __version__
 from ..case import Case, resolved_yaml
+from ..case.schema import WALL_GAUGES
 from ..model.model import Model
 from ..output import FrameWriter, GaugeWriter, write_json, write_text
 from ..scene import Scene, build_scene
+from ..scene.layers import ROW_OFFSET
 from .assemble import build_model
 from .callbacks import (
     Checkpoint,
@@ -29,12 +31,17 @@ from .callbacks import (
     write_frame,
 )
 from .simulation import Simulation
+from .wall_loads import WallLoads
 
 # exit codes of `csph run` (also in the README)
 EXIT_OK, EXIT_BAD_CASE, EXIT_UNSTABLE, EXIT_FLUID_LOST, EXIT_INTERRUPTED = 0, 2, 3, 4, 130
 # a run that lost this share of its fluid (through walls, behind the paddle, to its density
 # range) ends as "fluid_lost", not "ok"; fluid that left over a wall top is not lost
 LOST_LIMIT = 0.01
+
+
+class SettleError(RuntimeError):
+    """The relaxed start (fluid.settle) did not hold; str() is one line."""
 
 
 @dataclass
@@ -57,9 +64,13 @@ def output_dir(case: Case) -> Path:
 
 
 def gauge_specs(case: Case) -> list[dict]:
+    """Every gauge of the case, as GaugeWriter takes them."""
     if case.gauges is None:
         return []
-    return [{"name": g.name, "kind": g.kind, "x": g.x, "z": g.z} for g in case.gauges.points]
+    return [{"name": g.name, "kind": g.kind, "x": g.x, "z": g.z, "part": g.part,
+             "about": g.about,
+             "diameter": g.diameter if g.diameter is not None else case.fluid.spacing}
+            for g in case.gauges.points]
 
 
 @contextmanager
@@ -86,7 +97,8 @@ CHECKPOINT = "checkpoint.npz"
 
 def run_case(case: Case, out_dir: Path | None = None, progress: bool = True,
              console=None, resume: bool = False, scene: Scene | None = None,
-             energy_every: float = 0.0, raise_if_interrupted: bool = False) -> RunResult:
+             energy_every: float = 0.0, raise_if_interrupted: bool = False,
+             extra_callbacks: list | None = None) -> RunResult:
     """Build and run a case; writes only the outputs the case asks for, plus summary and case.
 
     resume: continue from `<out>/checkpoint.npz` (written by `output.checkpoint_every`).
@@ -95,12 +107,21 @@ def run_case(case: Case, out_dir: Path | None = None, progress: bool = True,
     raise_if_interrupted: a signal that stopped the run raises KeyboardInterrupt once its
     outputs and summary are written (a validation must not measure half a run; the console
     script ends it with exit 130).
+    extra_callbacks: factories model -> callback, called once the model is built (a
+    validation's own measurement); their callbacks run after the case's own.
     """
     out = Path(out_dir) if out_dir else output_dir(case)
     scene = scene or build_scene(case)
     model = build_model(case, scene)
     if resume and not (out / CHECKPOINT).exists():
         raise FileNotFoundError(f"{out / CHECKPOINT}: no checkpoint to resume from")
+    settle = case.fluid.settle
+    if settle is not None and not resume:  # a resumed run's state is the checkpoint's
+        relaxed = model.settle(settle.time, settle.rate)
+        if not relaxed.ok:
+            raise SettleError(f"fluid.settle: the relaxed start stopped at t = {relaxed.t:.4g} s "
+                              f"of {settle.time:g} ({relaxed.reason}); allowed: a scene that "
+                              "holds still")
     out.mkdir(parents=True, exist_ok=True)
     case_text = resolved_yaml(case)
     write_text(out / "case.yaml", case_text)
@@ -118,9 +139,11 @@ def run_case(case: Case, out_dir: Path | None = None, progress: bool = True,
         writer = GaugeWriter(out / "gauges.nc", specs, case_text,
                              attrs={"csph_version": __version__, "spacing": dx,
                                     "still_level": scene.still_level})
-        gauges = GaugeOutput(writer, specs, model, case.gauges.every, scene.still_level,
-                             [scene.bed_level(g["x"]) + dx for g in specs], scene.box[3],
-                             0.25 * dx)
+        points = [g for g in specs if g["kind"] not in WALL_GAUGES]
+        walls = WallLoads(model, scene.wall_gauges) if scene.wall_gauges else None
+        gauges = GaugeOutput(writer, points, model, case.gauges.every, scene.still_level,
+                             [scene.bed_level(g["x"]) + dx for g in points], scene.box[3],
+                             0.25 * dx, walls=walls)
         callbacks.append(gauges)
         if frame_cb is not None:  # the gauge file is rewritten with every frame
             frame_cb.after_write.append(gauges.flush)
@@ -142,7 +165,8 @@ def run_case(case: Case, out_dir: Path | None = None, progress: bool = True,
     if wm is not None and wm.absorption == "active":
         track = PaddleTrack(model, out / "paddle.csv", wm.period)
         callbacks.append(track)
-    watch = StabilityWatch(model, scene.segments, wm.top_z if wm is not None else None)
+    watch = StabilityWatch(model, scene.leak_lines, wm.top_z if wm is not None else None,
+                           ROW_OFFSET * scene.spacing)
     callbacks.append(watch)
     energy = None
     if energy_every > 0:
@@ -156,6 +180,7 @@ def run_case(case: Case, out_dir: Path | None = None, progress: bool = True,
         load_checkpoint(out / CHECKPOINT, model, stateful)
         resumed_from = model.t
     step0 = model.step  # steps taken before this invocation (a resumed run's checkpoint)
+    callbacks += [make(model) for make in extra_callbacks or []]
     callbacks.append(Progress(case.time.end, console=console, enabled=progress))
 
     sim = Simulation(model, case.time.end, callbacks, resumed=resume)

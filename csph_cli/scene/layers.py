@@ -1,10 +1,10 @@
 """Boundary particles in several layers, with normals, for dynamic boundaries (DBC, mDBC).
 
-The same polylines as the single row of the paper's Lennard-Jones walls: layer 0 lies on the
-line, layer k is the line moved k dx into the solid (and lengthened by k dx at its ends, so that
-corners are filled); every particle carries the unit normal of its line into the fluid and its
-distance to the wall face, which mDBC puts half a spacing in front of layer 0 (where the first
-row of fluid starts a whole spacing away, as in English et al. 2021).
+A case's line is the wall's face: layer k is the line moved (k + 1/2) dx into the solid (and
+lengthened as far at its ends, so that corners are filled), and the first row of fluid lies half
+a spacing in front of the line, a whole spacing from layer 0 (English et al. 2021). Each particle
+carries the unit normal of its line into the fluid and its distance to the face (mDBC's ghost
+node mirrors it there). The paper's Lennard-Jones walls are layer 0 alone.
 """
 
 from dataclasses import dataclass
@@ -58,9 +58,13 @@ def fluid_side(segments: np.ndarray, fluid: np.ndarray, dx: float) -> np.ndarray
     return sides
 
 
+ROW_OFFSET = 0.5  # layer 0 lies this many spacings behind the face
+
+
 def lay(segments: np.ndarray, into_fluid: np.ndarray, dx: float, n_layers: int,
         extend_ends: bool = True) -> Layers:
-    """n_layers rows of points along each segment, row k moved k dx against its normal. Points
+    """n_layers rows of points along each segment, row k moved (k + 1/2) dx against its normal
+    (behind the face, which is the line itself). Points
     of a lengthened end lie beyond the line's corner: their normal points at that corner, so
     mDBC's ghost node lands in the water diagonally, not beside it."""
     pts, nrm, dist = [], [], []
@@ -69,9 +73,10 @@ def lay(segments: np.ndarray, into_fluid: np.ndarray, dx: float, n_layers: int,
         length = np.hypot(ex, ez)
         tx, tz = ex / length, ez / length
         for k in range(n_layers):
-            grow = k * dx if extend_ends else 0.0
-            a = np.array([x1 - grow * tx - k * dx * nx, z1 - grow * tz - k * dx * nz])
-            b = np.array([x2 + grow * tx - k * dx * nx, z2 + grow * tz - k * dx * nz])
+            back = (k + ROW_OFFSET) * dx
+            grow = back if extend_ends else 0.0
+            a = np.array([x1 - grow * tx - back * nx, z1 - grow * tz - back * nz])
+            b = np.array([x2 + grow * tx - back * nx, z2 + grow * tz - back * nz])
             row = geo.points_along(np.array([[*a, *b]]), dx)
             along = (row[:, 0] - x1) * tx + (row[:, 1] - z1) * tz
             # nearest point of the line: its foot, or the end beyond which the point lies
@@ -84,7 +89,7 @@ def lay(segments: np.ndarray, into_fluid: np.ndarray, dx: float, n_layers: int,
             normal[beyond] = gap[beyond] / gap_len[beyond, None]
             pts.append(row)
             nrm.append(normal)
-            dist.append(np.where(beyond, gap_len, k * dx) + 0.5 * dx)
+            dist.append(np.where(beyond, gap_len, back))
     if not pts:
         return empty_layers()
     return Layers(np.concatenate(pts), np.concatenate(nrm), np.concatenate(dist))
@@ -145,19 +150,35 @@ def not_in_fluid(layers: Layers, segments: np.ndarray, into_fluid: np.ndarray,
         ahead = (p[:, 0] - x1) * nx + (p[:, 1] - z1) * nz
         over = (along > 0.25 * dx) & (along < length - 0.25 * dx)
         near_ends = (along > -reach) & (along < length + reach)
-        front = (ahead > 0.25 * dx) & (ahead < reach)
+        # every row lies at least half a spacing behind its own line: a point in front of any
+        # line, by however little, is in the water
+        front = (ahead > 1e-6 * dx) & (ahead < reach)
         front_over |= front & over
         front_beyond |= front & ~over & near_ends
-        on_a_line |= over & (ahead <= 0.25 * dx) & (ahead > -reach)
+        on_a_line |= over & (ahead <= 1e-6 * dx) & (ahead > -reach)
     # beyond one line's end and on another line: a concave corner, filled; beyond an end and
     # on no line: poking out of a convex corner into the water
     return ~(front_over | (front_beyond & ~on_a_line))
 
 
+def first_rows(lines: np.ndarray, into_fluid: np.ndarray, dx: float) -> np.ndarray:
+    """The lines of layer 0: each line moved half a spacing behind its face and lengthened as
+    far at both ends, so that the rows of two lines meeting at a corner still close it. Fluid
+    that crosses one has gone through the boundary (a leak); between the face and layer 0 it
+    has only pressed on it."""
+    e = lines[:, 2:] - lines[:, :2]
+    t = e / np.hypot(e[:, 0], e[:, 1])[:, None]
+    shift = -ROW_OFFSET * dx * into_fluid
+    grow = ROW_OFFSET * dx * t
+    return np.column_stack([lines[:, :2] + shift - grow, lines[:, 2:] + shift + grow])
+
+
 def layered_boundary(wall_segs, bw_segs, bw_poly, paddle_seg, paddle_facing: float,
-                     fluid: np.ndarray, dx: float, n_layers: int) -> tuple[Layers, Layers]:
+                     fluid: np.ndarray, dx: float,
+                     n_layers: int) -> tuple[Layers, Layers, np.ndarray]:
     """(fixed, paddle) layers of a scene: walls and the breakwater's face and crest, and the
-    paddle's layers behind its line (towards -facing), none below its hinge."""
+    paddle's layers behind its line (towards -facing), none below its hinge; and the lines of
+    the fixed boundary's layer 0 (first_rows)."""
     paddle = empty_layers()
     if paddle_seg.shape[0]:
         normal = np.array([[paddle_facing, 0.0]])
@@ -183,12 +204,9 @@ def layered_boundary(wall_segs, bw_segs, bw_poly, paddle_seg, paddle_facing: flo
         walls = merge(walls, empty_layers(), 0.5 * dx)
     dry = not_in_fluid(walls, lines, normals, dx, n_layers)
     if bw_poly is not None:
-        # inside the breakwater or on its outline is never water: the bed runs on under the
-        # solid, and its line must not strike the face's rows near the toe
-        outline = np.column_stack([bw_poly, np.roll(bw_poly, -1, axis=0)])
-        px, pz = walls.points[:, 0], walls.points[:, 1]
-        dry |= (geo.inside_polygon(px, pz, bw_poly)
-                | (geo.distance_to_segments(px, pz, outline) < 0.25 * dx))
+        # inside the breakwater is never water: the bed runs on under the solid, and its line
+        # must not strike the face's rows near the toe
+        dry |= geo.inside_polygon(walls.points[:, 0], walls.points[:, 1], bw_poly)
     walls = keep(walls, dry)
     if paddle.points.shape[0]:
         # the paddle's own rows replace the walls' where they meet (the bed under the hinge)
@@ -197,4 +215,4 @@ def layered_boundary(wall_segs, bw_segs, bw_poly, paddle_seg, paddle_facing: flo
         behind = (walls.points[:, 0] - paddle_seg[0, 0]) * paddle_facing < -0.5 * dx
         above_hinge = walls.points[:, 1] > paddle_seg[0, 1] + 0.5 * dx
         walls = keep(walls, (d >= 0.5 * dx) & ~(behind & above_hinge))
-    return walls, paddle
+    return walls, paddle, first_rows(lines, normals, dx)

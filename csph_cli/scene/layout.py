@@ -1,16 +1,18 @@
-"""From a validated case to particles: boundary rows along every line, fluid where it is wet.
+"""From a validated case to particles: boundary rows behind every line, fluid where it is wet.
 
-Boundary particles: one row at spacing ~dx along every wall polyline, the breakwater's face and
-crest, and the paddle. Wall particles that fall on the paddle line or inside the breakwater are
-dropped (the paddle and the solid replace those stretches of wall).
+A case's lines are the faces of its walls, bed, breakwater and paddle. Boundary particles lie in
+rows behind them, the first half a spacing behind (scene/layers.py), and the fluid fills the
+lattice of spacing dx whose nodes lie half a spacing in front of the bed (z = dx/2, 3 dx/2, ...)
+and of the paddle (or the leftmost wall) in x, so that every fluid particle stands for the
+dx-square of water around it: a still tank of `depth` d holds d / dx rows, its top row half a
+spacing below the still level, and the fluid's effective bed and walls are the case's lines for
+every boundary type (the first fluid row a whole spacing from the first boundary row, where the
+dynamic boundaries hold it and where eq. (10)'s r0 = dx puts it at rest).
 
-Fluid: nodes of a square lattice of spacing dx, aligned with the paddle (or the leftmost wall) in
-x and with the bed (z = 0) in z, so that fluid starts exactly r0 = dx from walls on the lattice. A
-node is filled when its dx-square cell lies below the still-water level or inside a block, and wet
-when it is reachable from the interior without crossing a boundary line (a
-flood fill from the outside marks what is not), in front of the paddle, outside the breakwater,
-below the still level or inside a block, and at least `GAP` dx from every boundary line: the
-Lennard-Jones force (10) acts within r0 = dx, so a node closer than that would start with a kick.
+A node is filled when its dx-square cell lies below the still-water level or inside a block,
+and wet when it is reachable from the interior without crossing a boundary line (a flood fill
+from the outside marks what is not), in front of the paddle, outside the breakwater and at
+least `GAP` dx from every boundary line.
 """
 
 import math
@@ -20,10 +22,13 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..case import Case
+from ..case.schema import WALL_GAUGES
 from . import geometry as geo
 from .layers import layered_boundary
+from .wall_gauges import WallGauge, resolve_wall_gauges
 
-GAP = 0.9  # minimum start distance of fluid from boundary lines, in units of dx
+GAP = 0.4  # minimum start distance of fluid from boundary lines, in units of dx (the lattice
+# puts the first row at 0.5 in front of a line it is aligned with)
 MAX_LATTICE_NODES = 50_000_000
 
 
@@ -42,11 +47,13 @@ class Scene:
     fixed: np.ndarray  # (k, 2) fixed boundary particles
     paddle: np.ndarray  # (k, 2) paddle particles at rest
     box: tuple[float, float, float, float]  # xmin, xmax, zmin, zmax: leaving it retires fluid
-    segments: np.ndarray  # fixed boundary lines (walls and breakwater), (k, 4)
+    segments: np.ndarray  # fixed boundary lines (walls and breakwater), (k, 4): the faces
+    leak_lines: np.ndarray  # the same lines at the first boundary row, half a spacing behind
     still_level: float  # still-water level (depth, or the top of the highest block)
     wave_height: float  # H used in c_s and D (0 without a wavemaker)
     breakwater: np.ndarray | None = None  # solid polygon corners
     notes: list[str] = field(default_factory=list)
+    wall_gauges: list[WallGauge] = field(default_factory=list)  # force and wall-pressure gauges
     # dynamic boundaries: unit normals into the fluid and distances to the wall face (mDBC)
     fixed_normals: np.ndarray | None = None
     fixed_wall_distance: np.ndarray | None = None
@@ -109,9 +116,6 @@ def build_scene(case: Case) -> Scene:
         raise SceneError(f"fluid.spacing: {dx:g} would need about {nodes:.2g} lattice nodes; "
                          f"allowed: at most {MAX_LATTICE_NODES:.0e} (use a larger spacing)")
 
-    fixed = _fixed_particles(wall_segs, face_and_crest, bw_poly, paddle_seg, dx)
-    paddle = geo.points_along(paddle_seg, dx) if wm is not None else np.zeros((0, 2))
-
     if wm is not None and bw_poly is not None and wm.x >= geom.breakwater.toe_x:
         raise SceneError(f"geometry.wavemaker.x: {wm.x:g} is at or behind the breakwater toe "
                          f"({geom.breakwater.toe_x:g}); allowed: a paddle seaward of the toe")
@@ -125,12 +129,12 @@ def build_scene(case: Case) -> Scene:
         fx, fz = _jittered(fx, fz, surf, case.fluid.jitter * dx,
                            np.concatenate([segments, paddle_seg]), bw_poly, dx)
 
+    facing = -1.0 if getattr(wm, "facing", "+x") == "-x" else 1.0
+    walls, pad, rows = layered_boundary(wall_segs, face_and_crest, bw_poly, paddle_seg, facing,
+                                        np.column_stack([fx, fz]), dx, case.sph.boundary_layers)
+    fixed, paddle = walls.points, pad.points
     boundary_rows = {}
-    if case.sph.boundary != "lennard_jones":
-        facing = -1.0 if getattr(wm, "facing", "+x") == "-x" else 1.0
-        walls, pad = layered_boundary(wall_segs, face_and_crest, bw_poly, paddle_seg, facing,
-                                      np.column_stack([fx, fz]), dx, case.sph.boundary_layers)
-        fixed, paddle = walls.points, pad.points
+    if case.sph.boundary != "lennard_jones":  # the Lennard-Jones force needs no normals
         boundary_rows = {"fixed_normals": walls.normals,
                          "fixed_wall_distance": walls.wall_distance,
                          "paddle_normals": pad.normals, "paddle_wall_distance": pad.wall_distance}
@@ -140,9 +144,16 @@ def build_scene(case: Case) -> Scene:
     box = (xmin - margin, xmax + margin, zmin - margin, zmax + max(margin, 0.5 * (zmax - zmin)))
     _check_gauges(case, box)
     wave_height = _wave_height(case, still)
-    return Scene(spacing=dx, fluid_x=fx, fluid_z=fz, fluid_surface=surf, fixed=fixed,
-                 paddle=paddle, box=box, segments=segments, still_level=still,
-                 wave_height=wave_height, breakwater=bw_poly, **boundary_rows)
+    scene = Scene(spacing=dx, fluid_x=fx, fluid_z=fz, fluid_surface=surf, fixed=fixed,
+                  paddle=paddle, box=box, segments=segments, leak_lines=rows, still_level=still,
+                  wave_height=wave_height, breakwater=bw_poly, **boundary_rows)
+    if case.gauges is not None and any(g.kind in WALL_GAUGES for g in case.gauges.points):
+        scene.wall_gauges = resolve_wall_gauges(case, scene, _scene_error)
+    return scene
+
+
+def _scene_error(key: str, message: str):
+    raise SceneError(f"{key}: {message}")
 
 
 def _still_level(case: Case) -> float:
@@ -161,22 +172,6 @@ def _wave_height(case: Case, still: float) -> float:
 
     return height_for_stroke(wm.type, wm.stroke, wm.period, still,
                              wm.hinge_z if wm.type == "flap" else 0.0, case.gravity)
-
-
-def _fixed_particles(wall_segs, bw_segs, bw_poly, paddle_seg, dx) -> np.ndarray:
-    walls = geo.points_along(wall_segs, dx)
-    keep = np.ones(walls.shape[0], dtype=bool)
-    if paddle_seg.shape[0]:
-        keep &= geo.distance_to_segments(walls[:, 0], walls[:, 1], paddle_seg) >= 0.5 * dx
-    if bw_poly is None:
-        return walls[keep]
-    face = geo.points_along(bw_segs, dx)
-    inside = geo.inside_polygon(walls[:, 0], walls[:, 1], bw_poly)
-    outline = np.column_stack([bw_poly, np.roll(bw_poly, -1, axis=0)])
-    near_outline = geo.distance_to_segments(walls[:, 0], walls[:, 1], outline) < 0.5 * dx
-    walls = walls[keep & ~(inside & ~near_outline)]
-    walls = geo.drop_close(walls, 0.5 * dx, keep=face)
-    return np.concatenate([face, walls])
 
 
 def _jittered(fx, fz, surface, amplitude, cut, bw_poly, dx, seed=20101):
@@ -201,11 +196,11 @@ def _wet_lattice(case, segments, paddle_seg, bw_poly, dx, still, lows):
     z_wet = max([still] + [b.z[1] for b in blocks])
     i_lo = int(math.floor((xmin - x0) / dx)) - 2
     i_hi = int(math.ceil((xmax - x0) / dx)) + 2
-    xs = x0 + dx * np.arange(i_lo, i_hi + 1)
+    xs = x0 + dx * (np.arange(i_lo, i_hi + 1) + 0.5)
     # rows only up to the highest one that can be filled: a row above the wall tops would let
     # the flood fill from outside pour over the walls into the flume
-    z_row_top = int(math.floor((z_wet - 0.5 * dx) / dx + 1e-9))
-    zs = dx * np.arange(int(math.floor(zmin / dx)) - 2, z_row_top + 1)
+    z_row_top = int(math.floor(z_wet / dx - 1.0 + 1e-9))
+    zs = dx * (np.arange(int(math.floor(zmin / dx)) - 2, z_row_top + 1) + 0.5)
     gx, gz = np.meshgrid(xs, zs, indexing="ij")
     nx, nz = gx.shape
     cut = np.concatenate([segments, paddle_seg])
@@ -260,6 +255,8 @@ def _check_gauges(case: Case, box) -> None:
         return
     xmin, xmax, zmin, zmax = box
     for k, g in enumerate(case.gauges.points):
+        if g.x is None:  # a force gauge names a part, not a place
+            continue
         if not xmin <= g.x <= xmax:
             raise SceneError(f"gauges.points[{k}].x: {g.x:g} is outside the domain; allowed: "
                              f"{xmin:.3g} to {xmax:.3g}")

@@ -13,6 +13,7 @@ from ...output import write_json, write_text
 from ...output.frames import read_pvd_files, read_pvd_times
 from ...output.report import figure, markdown_table, metric, save, text_table
 from ...run.runner import run_case
+from ...scene.layers import ROW_OFFSET
 from .zhang2001 import with_sph
 
 CASE_FILE = Path(__file__).resolve().parents[3] / "cases" / "still_tank.yaml"
@@ -23,7 +24,8 @@ FRAMES_EVERY = 0.02  # s: frames for the time mean of the bed's own pressure (dy
 def bed_pressure_mean(run_dir: Path, t_from: float, x_mid: float, half_width: float,
                       dx: float) -> tuple[float, int]:
     """Time mean (from t_from) of the mean pressure of the bed's layer-0 boundary particles
-    within half_width of x_mid, read from the run's frames; and the number of frames used."""
+    (half a spacing below the bed line, z = 0) within half_width of x_mid, read from the run's
+    frames; and the number of frames used."""
     import meshio
 
     pvd = run_dir / "frames.pvd"
@@ -33,7 +35,7 @@ def bed_pressure_mean(run_dir: Path, t_from: float, x_mid: float, half_width: fl
             continue
         mesh = meshio.read(run_dir / name)
         x, z = mesh.points[:, 0], mesh.points[:, 2]
-        bed = ((mesh.point_data["kind"] == 1) & (np.abs(z) < 1e-9 * max(dx, 1.0))
+        bed = ((mesh.point_data["kind"] == 1) & (np.abs(z + ROW_OFFSET * dx) < 1e-6 * dx)
                & (np.abs(x - x_mid) < half_width))
         means.append(float(np.mean(mesh.point_data["pressure"][bed])))
     return (float(np.mean(means)) if means else math.nan), len(means)
@@ -102,9 +104,10 @@ def run_still_tank(out: Path, spacing: float | None = None, end: float | None = 
     }
     if math.isfinite(p_wall):
         metrics["bed_pressure_boundary"] = metric(
-            p_wall, rho0 * g * d, "Pa", "mean pressure of the bed's boundary particles (layer 0, "
-            f"middle half of the tank), time mean over the last {SETTLED_FRACTION:.0%} "
-            f"({n_frames} frames); reference rho g d")
+            p_wall, rho0 * g * (d + ROW_OFFSET * dx), "Pa", "mean pressure of the bed's "
+            "boundary particles (layer 0, half a spacing below the bed, middle half of the "
+            f"tank), time mean over the last {SETTLED_FRACTION:.0%} ({n_frames} frames); "
+            "reference rho g (d + dx/2), the hydrostatic pressure at their depth")
     rows = [[k, v["value"], v["reference"], v["error_percent"], v["note"]]
             for k, v in metrics.items()]
     header = ["metric", "value", "reference", "error %", "note"]

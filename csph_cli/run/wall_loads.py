@@ -1,0 +1,37 @@
+"""Force, moment, power and wall-pressure gauges, read from the boundary particles' reactions
+(model/loads.py) over the particles each gauge resolved to (scene/wall_gauges.py)."""
+
+import numpy as np
+
+from ..model.model import Model
+from ..scene.wall_gauges import WallGauge
+
+
+class WallLoads:
+    """The wall gauges' values now, by gauge variable (the names GaugeWriter declares)."""
+
+    def __init__(self, model: Model, gauges: list[WallGauge]):
+        self.gauges = gauges
+        first_id = model.n_fluid  # boundary particles' ids follow the fluid's, in scene order
+        self.ids = [first_id + g.rows for g in gauges]
+        self.sample = model.load_sampler(np.concatenate(self.ids))
+
+    def values(self) -> dict[str, float]:
+        out = self.sample()
+        values = {}
+        for g, ids in zip(self.gauges, self.ids, strict=True):
+            fx, fz, x, z, u, w = (out[row, ids] for row in range(6))
+            if g.kind == "force":
+                if g.shares is not None:  # a corner's particles: the part's share
+                    fx, fz = (g.shares[:, 0, 0] * fx + g.shares[:, 0, 1] * fz,
+                              g.shares[:, 1, 0] * fx + g.shares[:, 1, 1] * fz)
+                values[g.name + "_fx"] = float(fx.sum())
+                values[g.name + "_fz"] = float(fz.sum())
+                x0, z0 = g.about
+                values[g.name + "_m"] = float(np.sum((x - x0) * fz - (z - z0) * fx))
+                if g.paddle:
+                    values[g.name + "_power"] = float(-np.sum(fx * u + fz * w))
+            else:
+                nx, nz = g.normal
+                values[g.name + "_p"] = float(-(nx * fx.sum() + nz * fz.sum()) / g.width)
+        return values

@@ -1,0 +1,194 @@
+"""`csph validate loads`: still water beside walls and faces, and the loads on them.
+
+Two scenes at rest, each at every spacing asked: a closed tank 2 m long (vertical walls), and
+the same tank with a 2:1 face standing in its right half. Measured after the water has settled:
+- the time-mean speed of the flow, cell by cell, within 1 m of every wall and face (still
+  water must stay still; goal below 0.5 mm/s);
+- the still level at mid-tank against `depth` (goal within 0.1 dx);
+- the horizontal force on each side wall against rho g d^2 / 2, the vertical force on the bed
+  against the water's weight, the moment on the left wall about its foot against rho g d^3 / 6
+  (force gauges, goal within 0.5 %);
+- the pressure on a side wall (wall_pressure gauges) and in the water above the bed at 0.5, 1,
+  2 and 3 h (point pressure gauges) against rho g (d - z) (goal within 0.5 %).
+"""
+
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+import xarray as xr
+
+from ...case import case_from_dict
+from ...model.state import FLUID, KIND, U, W, X, Z
+from ...output import write_json, write_text
+from ...output.report import markdown_table, text_table
+from ...run.runner import run_case
+
+LENGTH, DEPTH, WALL_TOP = 2.0, 0.4, 0.8
+FACE_TOE, FACE_SLOPE, FACE_CREST = 1.0, "2:1", 0.48  # the crest ends 4 cm before the wall
+END = 10.0  # s simulated
+SETTLE = 5.0  # s: measured from here on (the start-up seiche has died down)
+SAMPLE_EVERY = 0.05  # s: the mean-flow samples
+CELL = 0.05  # m: the mean-flow grid
+NEAR_WALL = 1.0  # m: the region "within 1 m of every wall and face"
+GOALS = {"mean_speed": 0.5e-3, "level_dx": 0.1, "load": 0.005, "pressure": 0.005}
+SCENES = ("tank", "slope")
+
+
+class MeanFlow:
+    """Time mean of the fluid's velocity on a grid of CELL squares, sampled every
+    SAMPLE_EVERY from SETTLE on."""
+
+    def __init__(self, model, nx: int, nz: int):
+        self.model = model
+        self.interval, self.start = SAMPLE_EVERY, SETTLE
+        self.su = np.zeros((nx, nz))
+        self.sw = np.zeros((nx, nz))
+        self.n = np.zeros((nx, nz))
+
+    def __call__(self, sim) -> None:
+        S = self.model.S
+        f = S[KIND] == FLUID
+        nx, nz = self.su.shape
+        ix = np.clip((S[X, f] / CELL).astype(np.int64), 0, nx - 1)
+        iz = np.clip((S[Z, f] / CELL).astype(np.int64), 0, nz - 1)
+        np.add.at(self.su, (ix, iz), S[U, f])
+        np.add.at(self.sw, (ix, iz), S[W, f])
+        np.add.at(self.n, (ix, iz), 1.0)
+
+    def finalize(self, sim) -> None:
+        pass
+
+    def speed(self) -> np.ndarray:
+        """|time-mean velocity| per cell, NaN where no fluid came."""
+        n = np.where(self.n > 0, self.n, np.nan)
+        return np.hypot(self.su / n, self.sw / n)
+
+
+def scene_case(scene: str, dx: float, sph: dict, out: Path, settle: dict | None = None) -> dict:
+    walls = [[[0.0, WALL_TOP], [0.0, 0.0], [LENGTH, 0.0], [LENGTH, WALL_TOP]]]
+    gauges = [{"name": "f_left", "kind": "force", "part": "walls.0.0", "about": [0.0, 0.0]},
+              {"name": "f_bed", "kind": "force", "part": "walls.0.1"},
+              {"name": "eta_mid", "kind": "surface", "x": 0.25 * LENGTH}]
+    data = {"name": f"loads_{scene}", "fluid": {"spacing": dx, "depth": DEPTH,
+                                                 **({"settle": settle} if settle else {})},
+            "geometry": {"walls": walls}, "time": {"end": END}, "sph": dict(sph),
+            "output": {"dir": str(out)}, "gauges": {"every": 0.01, "points": gauges}}
+    if scene == "tank":
+        gauges.append({"name": "f_right", "kind": "force", "part": "walls.0.2"})
+    else:
+        data["geometry"]["breakwater"] = {"toe_x": FACE_TOE, "slope": FACE_SLOPE,
+                                          "crest_z": FACE_CREST}
+    for k, frac in enumerate((0.25, 0.5, 0.75)):
+        gauges.append({"name": f"pw{k}", "kind": "wall_pressure", "x": 0.0,
+                       "z": frac * DEPTH, "diameter": max(2 * dx, 0.02)})
+    h = case_from_dict(data, source="validate:loads").sph.h_factor * dx
+    for k, m in enumerate((0.5, 1.0, 2.0, 3.0)):
+        gauges.append({"name": f"pb{k}", "kind": "pressure", "x": 0.25 * LENGTH, "z": m * h})
+    return data
+
+
+def measure(scene: str, dx: float, sph: dict, out: Path, echo, settle=None) -> dict:
+    data = scene_case(scene, dx, sph, out, settle)
+    case = case_from_dict(data, source="validate:loads")
+    nx, nz = math.ceil(LENGTH / CELL), math.ceil(DEPTH / CELL)
+    flows = []
+
+    def make(model):
+        flows.append(MeanFlow(model, nx, nz))
+        return flows[0]
+
+    run = run_case(case, progress=sys.stderr.isatty(), raise_if_interrupted=True,
+                   extra_callbacks=[make])
+    with xr.open_dataset(out / "gauges.nc") as ds:
+        g = ds.load()
+    late = g["time"].values >= SETTLE
+    rho, grav = case.fluid.density, case.gravity
+    d = DEPTH
+    h = case.sph.h_factor * dx
+
+    def mean(var):
+        return float(np.mean(g[var].values[late]))
+
+    def rel(value, ref):
+        return {"value": value, "reference": ref, "error": value / ref - 1.0}
+
+    speed = flows[0].speed()
+    xc = (np.arange(nx) + 0.5) * CELL
+    near_left = xc < NEAR_WALL
+    if scene == "tank":
+        near_right = xc > LENGTH - NEAR_WALL
+    else:  # from 1 m before the toe to where the face meets the still level
+        near_right = (xc > FACE_TOE - NEAR_WALL) & (xc < FACE_TOE + 2.0 * DEPTH)
+    far_name = "right wall" if scene == "tank" else f"{FACE_SLOPE} face"
+    regions = {"left wall": near_left, far_name: near_right}
+    speeds = {}
+    for name, cols in regions.items():
+        s = speed[cols]
+        s = s[np.isfinite(s)]
+        speeds[name] = {"mean": float(np.mean(s)), "max": float(np.max(s))}
+    f_side = rho * grav * d * d / 2
+    loads = {"left wall Fx": rel(-mean("f_left_fx"), f_side),
+             "left wall moment about its foot": rel(mean("f_left_m"), rho * grav * d ** 3 / 6)}
+    if scene == "tank":
+        loads["right wall Fx"] = rel(mean("f_right_fx"), f_side)
+        loads["bed Fz"] = rel(-mean("f_bed_fz"), rho * grav * d * LENGTH)
+    pressures = {}
+    for k, frac in enumerate((0.25, 0.5, 0.75)):
+        z = frac * d
+        pressures[f"left wall, z = {z:g} m"] = rel(mean(f"pw{k}_p"), rho * grav * (d - z))
+    for k, m in enumerate((0.5, 1.0, 2.0, 3.0)):
+        z = m * h
+        pressures[f"point gauge, {m:g} h above the bed"] = rel(mean(f"pb{k}_p"),
+                                                               rho * grav * (d - z))
+    level = mean("eta_mid") / dx
+    s = run.summary
+    result = {"scene": scene, "spacing": dx, "n_fluid": s["n_fluid"], "steps": s["steps"],
+              "wall_time_s": s["wall_time_s"], "status": s["status"],
+              "mean_speed": speeds, "still_level_dx": level, "loads": loads,
+              "pressures": pressures}
+    echo(f"{scene} dx {dx:g}: mean speed "
+         + ", ".join(f"{k} {1e3 * v['mean']:.2f} mm/s (max {1e3 * v['max']:.2f})"
+                     for k, v in speeds.items())
+         + f"; still level {level:+.3f} dx")
+    return result
+
+
+def run_loads(out: Path, spacings=(0.04, 0.02), scenes=SCENES, sph: dict | None = None,
+              echo=print) -> dict:
+    """Every scene at every spacing; writes report.md and validation.json into out."""
+    sph = sph or {}
+    out.mkdir(parents=True, exist_ok=True)
+    results = [measure(scene, dx, sph, out / f"{scene}_dx{dx:g}", echo)
+               for scene in scenes for dx in spacings]
+    rows = []
+    for r in results:
+        where = f"{r['scene']}, dx {r['spacing']:g}"
+        for name, v in r["mean_speed"].items():
+            rows.append([where, f"mean speed within {NEAR_WALL:g} m of the {name}",
+                         f"{1e3 * v['mean']:.2f} mm/s (cell max {1e3 * v['max']:.2f})",
+                         "< 0.5 mm/s", _verdict(v["mean"] < GOALS["mean_speed"])])
+        rows.append([where, "still level at mid-tank - depth", f"{r['still_level_dx']:+.3f} dx",
+                     "within 0.1 dx", _verdict(abs(r["still_level_dx"]) < GOALS["level_dx"])])
+        for group, goal in (("loads", GOALS["load"]), ("pressures", GOALS["pressure"])):
+            for name, v in r[group].items():
+                rows.append([where, name, f"{v['value']:.5g} ({100 * v['error']:+.2f} %)",
+                             f"{v['reference']:.5g}, within {100 * goal:g} %",
+                             _verdict(abs(v["error"]) < goal)])
+    header = ["scene", "what", "csph", "reference, goal", "meets"]
+    echo(text_table(header, rows))
+    label = sph.get("scheme", "modern")
+    write_json(out / "validation.json", {"case": "loads", "sph": sph, "scenes": results})
+    write_text(out / "report.md", "\n".join([
+        "# Validation: still water beside walls, and the loads on them", "",
+        f"Scheme {label}{''.join(f', {k} {v}' for k, v in sph.items() if k != 'scheme')}; a "
+        f"tank {LENGTH:g} m long with water {DEPTH:g} m deep at rest, and the same tank with a "
+        f"{FACE_SLOPE} face from x = {FACE_TOE:g} m; {END:g} s, measured from {SETTLE:g} s "
+        f"(mean flow on {CELL:g} m cells every {SAMPLE_EVERY:g} s).", "",
+        markdown_table(header, rows), ""]))
+    return {"scenes": results}
+
+
+def _verdict(ok: bool) -> str:
+    return "yes" if ok else "no"

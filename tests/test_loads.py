@@ -1,0 +1,177 @@
+"""Loads on walls: the boundary particles' reactions (model/loads.py), the parts and wall-pressure
+windows they are summed over (scene/wall_gauges.py), and force / wall-pressure gauges."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from csph_cli.case import case_from_dict
+from csph_cli.model import params as pm
+from csph_cli.model import state as st
+from csph_cli.model.eos import equation_of_state_all
+from csph_cli.model.loads import boundary_reactions
+from csph_cli.model.rates import compute_rates
+from csph_cli.model.rates_modern import compute_rates_modern
+from csph_cli.run.assemble import build_model
+from csph_cli.run.runner import run_case
+from csph_cli.scene import SceneError, build_scene
+
+TANK = [[0.0, 0.8], [0.0, 0.0], [1.0, 0.0], [1.0, 0.8]]
+RHO_G = 1000.0 * 9.81
+
+
+def tank(dx=0.05, depth=0.4, gauges=None, end=1.0, out=None, **sph):
+    d = {"name": "t", "fluid": {"spacing": dx, "depth": depth}, "geometry": {"walls": [TANK]},
+         "time": {"end": end}, "sph": sph}
+    if gauges:
+        d["gauges"] = {"every": 0.01, "points": gauges}
+    if out:
+        d["output"] = {"dir": str(out)}
+    return case_from_dict(d)
+
+
+def jittered(case, seed=5):
+    """The case's model with its fluid moved and stirred, some of it closing on the bed."""
+    m = build_model(case, build_scene(case))
+    S = m.S  # model.sort() below swaps in a new array: m.S is read again after it
+    rng = np.random.default_rng(seed)
+    dx = case.fluid.spacing
+    fl = np.flatnonzero(S[st.KIND] == st.FLUID)
+    S[st.X, fl] += rng.uniform(-0.2, 0.2, fl.size) * dx
+    S[st.Z, fl] += rng.uniform(-0.3, 0.1, fl.size) * dx
+    S[st.U, fl] = rng.normal(0, 0.2, fl.size)
+    S[st.W, fl] = rng.normal(0, 0.2, fl.size)
+    S[st.RHO] *= 1.0 + rng.uniform(-0.005, 0.005, S.shape[1])
+    equation_of_state_all(S, m.n, m.prm)
+    m.sort()
+    equation_of_state_all(m.S, m.n, m.prm)
+    return m
+
+
+def test_lennard_jones_reactions_match_eq_10_summed_by_brute_force():
+    case = tank(scheme="paper")
+    m = jittered(case)
+    S, prm = m.S, m.prm
+    fl, bd = S[st.KIND] == st.FLUID, S[st.KIND] != st.FLUID
+    ex = S[st.X, fl][:, None] - S[st.X, bd][None, :]
+    ez = S[st.Z, fl][:, None] - S[st.Z, bd][None, :]
+    r2 = ex ** 2 + ez ** 2
+    r0, d = prm[pm.LJ_R0], prm[pm.LJ_D]
+    q = np.where(r2 < r0 * r0, r0 * r0 / r2, 1.0)
+    f = np.where(r2 < r0 * r0, d * (q ** (0.5 * prm[pm.LJ_N1]) - q ** (0.5 * prm[pm.LJ_N2]))
+                 / r2, 0.0)
+    mass = S[st.MASS, fl][:, None]
+    want = -np.array([(mass * f * ex).sum(axis=0), (mass * f * ez).sum(axis=0)])
+    ids = S[st.ID, bd].astype(np.int64)
+    got = m.load_sampler(ids)()[:2, ids]
+    assert np.abs(want).max() > 1.0  # some fluid is inside r0 of the bed
+    np.testing.assert_allclose(got, want, rtol=1e-9, atol=1e-9 * np.abs(want).max())
+
+
+@pytest.mark.parametrize("sph", [{}, {"viscosity": "artificial", "alpha": 0.3},
+                                 {"boundary": "dynamic"}, {"boundary": "dynamic",
+                                                           "mdbc_guard": 0.0},
+                                 {"scheme": "paper"}])
+def test_reactions_are_what_the_boundary_exerts_on_the_fluid(sph):
+    """Fluid-fluid pair forces cancel, so the fluid's momentum rate less gravity is the
+    boundary's force on it: the reactions summed over every boundary particle are its
+    negative, to round-off, in a disordered, moving tank."""
+    case = tank(**sph)
+    m = jittered(case)
+    S = m.S
+    if case.sph.is_paper:
+        compute_rates(S, m.n, m.prm, m.cstart)
+    else:
+        compute_rates_modern(S, m.n, m.prm, m.cstart)
+    ids = S[st.ID, S[st.KIND] != st.FLUID].astype(np.int64)
+    out = m.load_sampler(ids)()
+    fl = S[st.KIND] == st.FLUID
+    on_fluid = np.array([np.sum(S[st.MASS, fl] * S[st.AX, fl]),
+                         np.sum(S[st.MASS, fl] * (S[st.AZ, fl] + case.gravity))])
+    got = out[:2, ids].sum(axis=1)
+    assert np.abs(on_fluid).max() > 1.0  # the walls do hold the water
+    np.testing.assert_allclose(got, -on_fluid, rtol=1e-9, atol=1e-9 * np.abs(on_fluid).max())
+
+
+def test_the_reactions_kernel_writes_only_the_ids_asked_for():
+    case = tank()
+    m = build_model(case, build_scene(case))
+    out = np.full((6, m.n), 7.0)
+    wanted = np.zeros(m.n, dtype=np.bool_)
+    wanted[m.n_fluid] = True  # the first fixed particle
+    boundary_reactions(m.S, m.n, m.prm, m.cstart, wanted, out)
+    assert np.all(out[:, :m.n_fluid] == 7.0) and np.all(out[:, m.n_fluid + 1:] == 7.0)
+
+
+def test_a_still_tank_loads_its_walls_hydrostatically(tmp_path):
+    """rho g d^2 / 2 on each side wall, the water's weight on the bed, rho g d^3 / 6 about the
+    wall's foot, rho g (d - z) on the wall at mid-depth: time means once the start-up's
+    acoustic swing has settled (dx 0.05: 8 rows, the coarsest sensible)."""
+    d = 0.4
+    gauges = [{"name": "left", "kind": "force", "part": "walls.0.0", "about": [0.0, 0.0]},
+              {"name": "bed", "kind": "force", "part": "walls.0.1"},
+              {"name": "right", "kind": "force", "part": "walls.0.2"},
+              {"name": "all", "kind": "force", "part": "walls.0"},
+              {"name": "pw", "kind": "wall_pressure", "x": 1.0, "z": 0.2, "diameter": 0.1}]
+    case = tank(0.05, d, gauges, end=2.0, out=tmp_path)
+    run_case(case, progress=False)
+    with xr.open_dataset(tmp_path / "gauges.nc") as ds:
+        g = ds.load()
+    late = g.time.values >= 1.0
+
+    def mean(v):
+        return float(g[v].values[late].mean())
+
+    side = RHO_G * d * d / 2
+    assert -mean("left_fx") == pytest.approx(side, rel=0.02)
+    assert mean("right_fx") == pytest.approx(side, rel=0.02)
+    assert -mean("bed_fz") == pytest.approx(RHO_G * d * 1.0, rel=0.01)
+    assert mean("left_m") == pytest.approx(RHO_G * d ** 3 / 6, rel=0.04)
+    # the whole tank: no net horizontal push, the water's weight down
+    assert abs(mean("all_fx")) < 1e-3 * side
+    assert -mean("all_fz") == pytest.approx(RHO_G * d * 1.0, rel=0.01)
+    assert mean("pw_p") == pytest.approx(RHO_G * (d - 0.2), rel=0.03)
+    assert g["left_fx"].attrs["units"] == "N/m" and g["pw_p"].attrs["units"] == "Pa"
+
+
+def test_a_paddle_force_gauge_reads_power(tmp_path):
+    case = case_from_dict({
+        "name": "p", "fluid": {"spacing": 0.05, "depth": 0.3},
+        "geometry": {"walls": [[[-0.2, 0.0], [3.0, 0.0], [3.0, 0.6]]],
+                     "wavemaker": {"type": "piston", "x": 0.0, "top_z": 0.6, "period": 1.2,
+                                   "height": 0.03, "ramp": 0.0}},
+        "time": {"end": 0.6}, "output": {"dir": str(tmp_path)},
+        "gauges": {"every": 0.02, "points": [{"name": "pad", "kind": "force",
+                                             "part": "paddle"}]}})
+    run_case(case, progress=False)
+    with xr.open_dataset(tmp_path / "gauges.nc") as ds:
+        g = ds.load()
+    # the water pushes the piston back (-x, about rho g d^2 / 2 at rest), and the piston feeds
+    # it energy on average over its forward stroke
+    assert float(g.pad_fx.values.max()) < 0.0
+    assert -float(g.pad_fx.values[0]) == pytest.approx(RHO_G * 0.3 ** 2 / 2, rel=0.1)
+    assert float(g.pad_power.values[1:].mean()) > 0.0
+
+
+@pytest.mark.parametrize("gauge,key,what", [
+    ({"name": "f", "kind": "force", "part": "walls.3"}, "gauges.points[0].part",
+     "'walls.3' is no part of this case"),
+    ({"name": "f", "kind": "force", "part": "paddle"}, "gauges.points[0].part",
+     "the case has no wavemaker"),
+    ({"name": "p", "kind": "wall_pressure", "x": 0.5, "z": 0.2}, "gauges.points[0].x",
+     "from the nearest wall line"),
+    ({"name": "p", "kind": "wall_pressure", "x": 0.0, "z": 0.2, "diameter": 1.0},
+     "gauges.points[0].diameter", "wider than its wall segment"),
+])
+def test_a_wall_gauge_that_cannot_be_read_is_one_clear_line(gauge, key, what):
+    with pytest.raises(SceneError) as err:
+        build_scene(tank(gauges=[gauge]))
+    msg = str(err.value)
+    assert msg.startswith(key) and what in msg and "\n" not in msg, msg
+
+
+def test_a_scene_without_wall_gauges_resolves_none():
+    scene = build_scene(tank(gauges=[{"name": "e", "kind": "surface", "x": 0.5}]))
+    assert scene.wall_gauges == []
