@@ -175,3 +175,40 @@ def test_a_wall_gauge_that_cannot_be_read_is_one_clear_line(gauge, key, what):
 def test_a_scene_without_wall_gauges_resolves_none():
     scene = build_scene(tank(gauges=[{"name": "e", "kind": "surface", "x": 0.5}]))
     assert scene.wall_gauges == []
+
+
+def test_runup_wires_read_the_still_level_at_a_wall_and_on_a_slope(tmp_path):
+    """At rest the highest wetted point up a vertical wall and up a 2:1 face is the still
+    level, within the spacing's tenth that the start's settling moves it."""
+    dx, d = 0.05, 0.3
+    case = case_from_dict({
+        "name": "r", "fluid": {"spacing": dx, "depth": d},
+        "geometry": {"walls": [[[0.0, 0.6], [0.0, 0.0], [3.0, 0.0], [3.0, 0.6]]],
+                     "breakwater": {"toe_x": 2.0, "slope": "2:1", "crest_z": 0.5}},
+        "time": {"end": 1.5}, "output": {"dir": str(tmp_path)},
+        "gauges": {"every": 0.02, "points": [
+            {"name": "wall", "kind": "runup", "x": 0.0, "z": 0.1},
+            {"name": "face", "kind": "runup", "x": 2.2, "z": 0.1},
+            {"name": "eta", "kind": "surface", "x": 1.0}]}})
+    run_case(case, progress=False)
+    with xr.open_dataset(tmp_path / "gauges.nc") as ds:
+        g = ds.load()
+    late = g.time.values >= 0.5
+    level = float(g.eta.values[late].mean())
+    assert float(g.wall.values[late].mean()) == pytest.approx(level, abs=0.3 * dx)
+    assert float(g.face.values[late].mean()) == pytest.approx(level, abs=0.3 * dx)
+    assert abs(level) < 0.2 * dx
+    assert g.face.attrs["units"] == "m"
+
+
+@pytest.mark.parametrize("gauge,key,what", [
+    ({"name": "r", "kind": "runup", "x": 1.0, "z": 0.6}, "gauges.points[0].z",
+     "above the still level"),
+    ({"name": "r", "kind": "runup", "x": 0.5, "z": 0.0}, "gauges.points[0].x",
+     "lies on a level line"),
+])
+def test_a_runup_wire_that_cannot_be_read_is_one_clear_line(gauge, key, what):
+    with pytest.raises(SceneError) as err:
+        build_scene(tank(gauges=[gauge]))
+    msg = str(err.value)
+    assert msg.startswith(key) and what in msg and "\n" not in msg, msg

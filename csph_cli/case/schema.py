@@ -347,12 +347,14 @@ class Output(_Model):
 
 
 POINT_GAUGES = ("surface", "velocity", "pressure", "overtopping")
-WALL_GAUGES = ("force", "wall_pressure")  # read from the boundary particles (model/loads.py)
+# read from the boundary particles (model/loads.py) or along a face (the run-up wire)
+WALL_GAUGES = ("force", "wall_pressure", "runup")
 
 
 class Gauge(_Model):
     name: Str
-    kind: Literal["surface", "velocity", "pressure", "overtopping", "force", "wall_pressure"]
+    kind: Literal["surface", "velocity", "pressure", "overtopping", "force", "wall_pressure",
+                  "runup"]
     x: Num | None = None
     z: Num | None = None
     # force: the part whose load is read, and the point the moment is taken about
@@ -372,7 +374,8 @@ class Gauge(_Model):
     @model_validator(mode="after")
     def _keys_per_kind(self) -> Gauge:
         needs = {"surface": ("x",), "overtopping": ("x",), "velocity": ("x", "z"),
-                 "pressure": ("x", "z"), "wall_pressure": ("x", "z"), "force": ("part",)}[self.kind]
+                 "pressure": ("x", "z"), "wall_pressure": ("x", "z"), "force": ("part",),
+                 "runup": ("x", "z")}[self.kind]
         takes = {"wall_pressure": ("x", "z", "diameter"), "force": ("part", "about")}.get(
             self.kind, needs)
         for key in needs:

@@ -13,7 +13,7 @@ from .kernel import sigma_2d, sigma_wendland_2d
 from .loads import boundary_reactions
 from .loop_modern import PEC, PREDICTOR_CORRECTOR, SYMPLECTIC, advance_modern
 from .paddle import move_paddle
-from .probes import gauge_buffer, sample_points
+from .probes import gauge_buffer, runup_level, sample_points
 from .state import (
     FIXED,
     FLUID,
@@ -369,6 +369,11 @@ class Model:
             return out
 
         return sample
+
+    def runup(self, x0, z0, tx, tz, nx, nz, offset, length, ds) -> float:
+        """The run-up's height along a face now (probes.runup_level)."""
+        return runup_level(self.S, self.prm, self.cstart, x0, z0, tx, tz, nx, nz, offset,
+                           length, ds)
 
     def fluid_mass(self) -> float:
         """Total mass of the fluid still in play."""

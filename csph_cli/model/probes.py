@@ -105,6 +105,29 @@ def surface_level(S, prm, cstart, xp, z_lo, z_hi, dz):
 
 
 @serial
+def runup_level(S, prm, cstart, x0, z0, tx, tz, nx, nz, offset, length, ds):
+    """Run-up along a face, as a wire `offset` in front of it reads it: from (x0, z0) on the
+    face (the wire at (x0, z0) + offset (nx, nz)), up along (tx, tz) in steps ds, the height of
+    the wire's last wet point (wet fraction at least 1/2) before the first dry one, where the
+    water's surface crosses the wire; the start's height if the start is dry, the wire's end
+    if the water reaches it."""
+    px, pz = x0 + offset * nx, z0 + offset * nz
+    wet, _, _, _ = interpolate_at(S, prm, cstart, px, pz)
+    if wet < 0.5:
+        return pz
+    prev_s, prev_w = 0.0, wet
+    s = ds
+    while s <= length:
+        wet, _, _, _ = interpolate_at(S, prm, cstart, px + s * tx, pz + s * tz)
+        if wet < 0.5:
+            s_wet = prev_s + (prev_w - 0.5) / (prev_w - wet) * (s - prev_s)
+            return pz + s_wet * tz
+        prev_s, prev_w = s, wet
+        s += ds
+    return pz + length * tz
+
+
+@serial
 def volume_beyond(S, xp):
     """Volume (per metre width) of fluid, in play or retired, lying at x > xp."""
     total = 0.0

@@ -11,7 +11,7 @@ import xarray as xr
 
 from .atomic import atomic_path
 
-_KINDS = ("surface", "velocity", "pressure", "overtopping", "force", "wall_pressure")
+_KINDS = ("surface", "velocity", "pressure", "overtopping", "force", "wall_pressure", "runup")
 
 
 def _where(x: float, z: float | None) -> str:
@@ -77,6 +77,9 @@ class GaugeWriter:
                 pos["diameter"] = float(g["diameter"])
                 specs = [(f"{name}_p", "Pa", f"pressure on the wall at {_where(x, z)}, the mean "
                           "over the transducer's face")]
+            elif kind == "runup":
+                specs = [(name, "m", "run-up: height above still water of the highest wetted "
+                          f"point up the face from {_where(x, z)}")]
             elif kind == "surface":
                 specs = [(name, "m", f"free-surface elevation above still water at x={x:g} m")]
             elif kind == "overtopping":

@@ -140,7 +140,8 @@ def run_case(case: Case, out_dir: Path | None = None, progress: bool = True,
                              attrs={"csph_version": __version__, "spacing": dx,
                                     "still_level": scene.still_level})
         points = [g for g in specs if g["kind"] not in WALL_GAUGES]
-        walls = WallLoads(model, scene.wall_gauges) if scene.wall_gauges else None
+        walls = (WallLoads(model, scene.wall_gauges, scene.still_level) if scene.wall_gauges
+                 else None)
         gauges = GaugeOutput(writer, points, model, case.gauges.every, scene.still_level,
                              [scene.bed_level(g["x"]) + dx for g in points], scene.box[3],
                              0.25 * dx, walls=walls)

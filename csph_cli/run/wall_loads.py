@@ -1,25 +1,35 @@
 """Force, moment, power and wall-pressure gauges, read from the boundary particles' reactions
-(model/loads.py) over the particles each gauge resolved to (scene/wall_gauges.py)."""
+(model/loads.py) over the particles each gauge resolved to (scene/wall_gauges.py), and run-up
+wires along faces (model/probes.py)."""
 
 import numpy as np
 
 from ..model.model import Model
-from ..scene.wall_gauges import WallGauge
+from ..scene.wall_gauges import RUNUP_OFFSET, WallGauge
 
 
 class WallLoads:
     """The wall gauges' values now, by gauge variable (the names GaugeWriter declares)."""
 
-    def __init__(self, model: Model, gauges: list[WallGauge]):
-        self.gauges = gauges
+    def __init__(self, model: Model, gauges: list[WallGauge], still_level: float):
+        self.model, self.gauges, self.still = model, gauges, still_level
         first_id = model.n_fluid  # boundary particles' ids follow the fluid's, in scene order
         self.ids = [first_id + g.rows for g in gauges]
-        self.sample = model.load_sampler(np.concatenate(self.ids))
+        wanted = np.concatenate(self.ids)
+        # no load kernel where only run-up wires are asked for
+        self.sample = model.load_sampler(wanted) if wanted.size else None
+        self.dx = model.physics.spacing
 
     def values(self) -> dict[str, float]:
-        out = self.sample()
+        out = self.sample() if self.sample is not None else None
         values = {}
         for g, ids in zip(self.gauges, self.ids, strict=True):
+            if g.kind == "runup":
+                (x0, z0), (tx, tz), (nx, nz) = g.start, g.along, g.normal
+                z = self.model.runup(x0, z0, tx, tz, nx, nz, RUNUP_OFFSET * self.dx, g.length,
+                                     0.25 * self.dx)
+                values[g.name] = z - self.still
+                continue
             fx, fz, x, z, u, w = (out[row, ids] for row in range(6))
             if g.kind == "force":
                 if g.shares is not None:  # a corner's particles: the part's share

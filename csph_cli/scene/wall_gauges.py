@@ -19,13 +19,14 @@ import numpy as np
 from . import geometry as geo
 from .layers import ROW_OFFSET, fluid_side, segment_normals
 
-SNAP_TOLERANCE = 1.0  # a wall-pressure gauge must lie within this many spacings of a wall line
+SNAP_TOLERANCE = 1.0  # a wall gauge's point must lie within this many spacings of a wall line
+RUNUP_OFFSET = 0.5  # spacings in front of the face where the run-up wire reads (the first row)
 
 
 @dataclass
 class WallGauge:
     name: str
-    kind: str  # "force" or "wall_pressure"
+    kind: str  # "force", "wall_pressure" or "runup"
     rows: np.ndarray  # indices into the scene's boundary particles (fixed, then paddle)
     # force: (rows, 2, 2) the part's share of each row's force (the identity, or at a corner
     # the projection onto the part's face normal along the other face's); None: all identity
@@ -34,6 +35,10 @@ class WallGauge:
     normal: tuple[float, float] = (0.0, 0.0)  # wall_pressure: the face's normal into the water
     width: float = 0.0  # wall_pressure: the face the reading is the mean pressure over (m)
     paddle: bool = False  # force on the paddle: its power too
+    # runup: the wire's foot on the face, its direction up the face and its length
+    start: tuple[float, float] = (0.0, 0.0)
+    along: tuple[float, float] = (0.0, 0.0)
+    length: float = 0.0
 
 
 def wall_parts(case) -> dict[str, list[int]]:
@@ -125,7 +130,44 @@ def resolve_wall_gauges(case, scene, error) -> list[WallGauge]:
         elif g.kind == "wall_pressure":
             alone = near & (near.sum(axis=1, keepdims=True) == 1)
             out.append(_pressure_gauge(g, key, scene, alone, normals, error))
+        elif g.kind == "runup":
+            out.append(_runup_gauge(g, key, scene, normals, error))
     return out
+
+
+def _snap(g, key, scene, error):
+    """The fixed line nearest to the gauge's point (index, and the point's foot on it)."""
+    segs = scene.segments
+    dist = np.array([geo.distance_to_segments(np.array([g.x]), np.array([g.z]),
+                                              segs[i:i + 1])[0] for i in range(segs.shape[0])])
+    i = int(np.argmin(dist))
+    if dist[i] > SNAP_TOLERANCE * scene.spacing:
+        error(f"{key}.x", f"({g.x:g}, {g.z:g}) is {dist[i]:.3g} m from the nearest wall line; "
+              f"allowed: a point on a wall or the breakwater's face (within {SNAP_TOLERANCE:g} "
+              "spacing)")
+    return i
+
+
+def _runup_gauge(g, key, scene, normals, error) -> WallGauge:
+    """A run-up wire up the line the point lies on, from the point's foot to the line's upper
+    end, RUNUP_OFFSET spacings in front of the face."""
+    i = _snap(g, key, scene, error)
+    x1, z1, x2, z2 = scene.segments[i]
+    if z2 < z1:
+        x1, z1, x2, z2 = x2, z2, x1, z1
+    length = float(np.hypot(x2 - x1, z2 - z1))
+    tx, tz = (x2 - x1) / length, (z2 - z1) / length
+    if tz <= 0.0:
+        error(f"{key}.x", f"({g.x:g}, {g.z:g}) lies on a level line; allowed: a point on a "
+              "slope or a wall, where water runs up")
+    s0 = float(np.clip((g.x - x1) * tx + (g.z - z1) * tz, 0.0, length))
+    foot = (x1 + s0 * tx, z1 + s0 * tz)
+    if foot[1] >= scene.still_level:
+        error(f"{key}.z", f"{g.z:g} is at or above the still level ({scene.still_level:g}); "
+              "allowed: a point on the face below it, where the wire starts in the water")
+    return WallGauge(g.name, g.kind, np.zeros(0, dtype=np.int64),
+                     normal=(float(normals[i, 0]), float(normals[i, 1])), start=foot,
+                     along=(float(tx), float(tz)), length=length - s0)
 
 
 def _pressure_gauge(g, key, scene, own, normals, error) -> WallGauge:
@@ -133,13 +175,7 @@ def _pressure_gauge(g, key, scene, own, normals, error) -> WallGauge:
     lines' unit normals into the water."""
     dx = scene.spacing
     segs = scene.segments
-    dist = np.array([geo.distance_to_segments(np.array([g.x]), np.array([g.z]),
-                                              segs[i:i + 1])[0] for i in range(segs.shape[0])])
-    i = int(np.argmin(dist))
-    if dist[i] > SNAP_TOLERANCE * dx:
-        error(f"{key}.x", f"({g.x:g}, {g.z:g}) is {dist[i]:.3g} m from the nearest wall line; "
-              f"allowed: a point on a wall or the breakwater's face (within {SNAP_TOLERANCE:g} "
-              "spacing)")
+    i = _snap(g, key, scene, error)
     x1, z1, x2, z2 = segs[i]
     length = float(np.hypot(x2 - x1, z2 - z1))
     tx, tz = (x2 - x1) / length, (z2 - z1) / length
