@@ -76,8 +76,69 @@ def validation_case(spacing: float | None, out: Path, end: float | None = None,
     zs = np.arange(0.05, f["depth"] - 0.04, 0.05)
     points += [{"name": f"u_node_{k:02d}", "kind": "velocity", "x": float(x_node),
                 "z": float(z)} for k, z in enumerate(zs)]
+    # at the wall itself: a run-up wire, transducers up its face and its load
+    wall = _wall_part(data)
+    points.append({"name": "runup_wall", "kind": "runup", "x": f["wall_x"], "z": 0.5 * f["depth"]})
+    points += [{"name": f"pw_{k:02d}", "kind": "wall_pressure", "x": f["wall_x"], "z": float(z),
+                "diameter": max(2.0 * dx, WALL_DIAMETER)}
+               for k, z in enumerate(np.arange(0.1, f["depth"] - 0.04, 0.1))]
+    points.append({"name": "f_wall", "kind": "force", "part": wall, "about": [f["wall_x"], 0.0]})
     data["gauges"] = {"every": SAMPLE_EVERY, "points": points}
     return case_from_dict(data, source=str(case_file)), f
+
+
+WALL_DIAMETER = 0.02  # m: the wall transducers' face (at least 2 dx)
+
+
+def _wall_part(data: dict) -> str:
+    """The part name (walls.N.M) of the vertical segment at the flume's far end."""
+    wall_x = flume_facts(data)["wall_x"]
+    for n, line in enumerate(data["geometry"]["walls"]):
+        for m, (a, b) in enumerate(zip(line[:-1], line[1:], strict=True)):
+            if a[0] == b[0] == wall_x:
+                return f"walls.{n}.{m}"
+    raise ValueError("no vertical wall at the flume's far end")
+
+
+def wall_loads(gauges: xr.Dataset, t, win, omega: float, k: float, d: float, standing: float,
+               rho_g: float) -> dict:
+    """The wall's run-up, pressures and load in the window: period-T amplitudes against linear
+    standing-wave theory for the standing amplitude `standing` fitted farther out (pressure
+    rho g A cosh kz / cosh kd, force rho g A tanh(kd) / k, moment about the wall's foot
+    rho g A (kd sinh kd - cosh kd + 1) / (k^2 cosh kd)); the mean force against rho g d^2 / 2."""
+    out = {}
+    if "runup_wall" not in gauges:
+        return out
+    _, a, _ = st.harmonic_fit(t[win], gauges["runup_wall"].values[win][:, None], omega)
+    out["runup_amplitude"] = metric(float(a[0]), standing, "m", "period-T amplitude of the "
+                                    "run-up wire on the wall; reference the standing amplitude "
+                                    "of the row's split")
+    names = sorted(v for v in gauges.data_vars if v.startswith("pw_"))
+    zs = np.array([gauges[v].attrs["gauge_z"] for v in names])
+    _, pa, _ = st.harmonic_fit(t[win], np.column_stack([gauges[v].values for v in names])[win],
+                               omega)
+    p_lin = rho_g * standing * np.cosh(k * zs) / np.cosh(k * d)
+    for z, amp, ref in zip(zs, pa, p_lin, strict=True):
+        out[f"wall_pressure_amplitude_z{z:.2f}"] = metric(
+            float(amp), float(ref), "Pa", f"period-T amplitude on the wall at z = {z:.2f} m; "
+            "linear theory for the fitted standing amplitude")
+    fx = gauges["f_wall_fx"].values
+    mo = gauges["f_wall_m"].values
+    mean, fa, _ = st.harmonic_fit(t[win], np.column_stack([fx, mo])[win], omega)
+    kd = k * d
+    out["wall_force_amplitude"] = metric(float(fa[0]), rho_g * standing * math.tanh(kd) / k,
+                                         "N/m", "period-T amplitude of the horizontal force "
+                                         "on the wall; linear theory")
+    out["wall_moment_amplitude"] = metric(
+        float(fa[1]), rho_g * standing * (kd * math.sinh(kd) - math.cosh(kd) + 1)
+        / (k * k * math.cosh(kd)), "N m/m", "about the wall's foot; linear theory")
+    out["wall_force_mean"] = metric(float(abs(mean[0])), rho_g * d * d / 2, "N/m",
+                                    "the window's mean horizontal force; reference the still "
+                                    "water's rho g d^2 / 2 (the difference: the waves' mean)")
+    return out
+
+
+RHO_G = 1000.0 * 9.81  # the case's water
 
 
 def analyse(gauges: xr.Dataset, f: dict) -> dict:
@@ -198,6 +259,7 @@ def analyse(gauges: xr.Dataset, f: dict) -> dict:
         "mean_level_offset": metric(float(np.nanmean(mean)), None, "m",
                                     "mean surface in the window minus the still level"),
     }
+    m.update(wall_loads(gauges, t, win, omega, k, d, standing_wall, RHO_G))
     return {"metrics": m, "window": [t_lo, t_hi], "window_clean": clean,
             "profiles": profiles, "envelope": {"X": X, "amplitude": amp},
             "node_velocity": {"z": z, "max": umax, "first_harmonic": uamp, "linear": u_linear},
