@@ -212,3 +212,32 @@ def test_a_runup_wire_that_cannot_be_read_is_one_clear_line(gauge, key, what):
         build_scene(tank(gauges=[gauge]))
     msg = str(err.value)
     assert msg.startswith(key) and what in msg and "\n" not in msg, msg
+
+
+def test_point_gauges_read_the_same_beside_a_wall_as_away_from_it(tmp_path):
+    """Pressure gauges 0.5 to 3 h from the bed and from a side wall read rho g (d - z) alike,
+    and surface gauges as near the wall read the still level: the first-order corrected
+    interpolation and the walls' share taken out of the wet fraction (a fluid-only Shepard
+    average read 8-12 % low here, and the surface half a spacing low or nothing at 0.5 h)."""
+    dx, d = 0.04, 0.4
+    h = 2.0 * dx
+    pts = [{"name": "eta_far", "kind": "surface", "x": 0.5}]
+    for k, m in enumerate((0.5, 1.0, 2.0, 3.0)):
+        pts += [{"name": f"bed{k}", "kind": "pressure", "x": 0.5, "z": m * h},
+                {"name": f"side{k}", "kind": "pressure", "x": 1.0 - m * h, "z": 0.2},
+                {"name": f"eta{k}", "kind": "surface", "x": 1.0 - m * h}]
+    run_case(tank(dx, d, pts, end=2.0, out=tmp_path), progress=False)
+    with xr.open_dataset(tmp_path / "gauges.nc") as ds:
+        g = ds.load()
+    late = g.time.values >= 1.0
+
+    def mean(v):
+        return float(g[v].values[late].mean())
+
+    bed = [mean(f"bed{k}_p") / (RHO_G * (d - m * h)) - 1 for k, m in enumerate((0.5, 1, 2, 3))]
+    side = [mean(f"side{k}_p") / (RHO_G * (d - 0.2)) - 1 for k in range(4)]
+    assert max(abs(e) for e in bed + side) < 0.02, (bed, side)
+    assert max(side) - min(side) < 0.003, side
+    far = mean("eta_far")
+    for k in range(4):
+        assert abs(mean(f"eta{k}") - far) < 0.25 * dx, (k, mean(f"eta{k}"), far)
