@@ -143,3 +143,24 @@ def test_bed_streaming_is_longuet_higgins_formula():
     np.testing.assert_allclose(us, -0.75 / omega * u0 * du0, rtol=1e-6, atol=1e-9)
     eighth = 0.25 * np.pi / k
     assert abs(th.standing_wave_bed_streaming(eighth, height, period, depth) + 0.02308) < 5e-5
+
+
+def test_wavemaker_force_tends_to_the_long_wave_pressure_and_converges_in_modes():
+    """A piston in shallow water: the wave's pressure rho g H/2 over the depth; the evanescent
+    series converged at 60 modes; the roots lie on their branches."""
+    from csph_cli.analysis import theory as t
+
+    period, depth, stroke = 20.0, 0.3, 0.02
+    height = stroke * t.wavemaker_height_to_stroke("piston", period, depth)
+    force = t.wavemaker_force_amplitude("piston", stroke, period, depth)
+    assert force == pytest.approx(1000.0 * 9.81 * depth * height / 2, rel=0.005)
+    for kind in ("piston", "flap"):
+        s = t.stroke_for_height(kind, 0.06, 2.41, 0.3)
+        a = t.wavemaker_force_amplitude(kind, s, 2.41, 0.3)
+        b = t.wavemaker_force_amplitude(kind, s, 2.41, 0.3, n_modes=120)
+        assert a == pytest.approx(b, rel=1e-6)
+    kn = t.evanescent_wavenumbers(1.4, 0.65, 5)
+    omega2 = (2 * math.pi / 1.4) ** 2
+    assert np.allclose(omega2 + 9.81 * kn * np.tan(kn * 0.65), 0.0, atol=1e-8)
+    assert np.all((kn * 0.65 > (np.arange(1, 6) - 0.5) * math.pi)
+                  & (kn * 0.65 < np.arange(1, 6) * math.pi))

@@ -211,3 +211,56 @@ def standing_wave_bed_streaming(x_from_wall, height: float, period: float, depth
     omega = _omega(period)
     x = np.asarray(x_from_wall)
     return -0.375 * height**2 * omega * k / math.sinh(k * depth) ** 2 * np.sin(2 * k * x)
+
+
+def evanescent_wavenumbers(period: float, depth: float, n_modes: int, g: float = G) -> np.ndarray:
+    """The first n_modes roots k_n of omega^2 = -g k_n tan(k_n d), k_n d in ((n - 1/2) pi, n pi)
+    (bisection: the function is monotone on each branch)."""
+    omega2 = _omega(period) ** 2
+    roots = []
+    for n in range(1, n_modes + 1):
+        lo, hi = (n - 0.5) * math.pi / depth * (1 + 1e-12), n * math.pi / depth * (1 - 1e-12)
+        for _ in range(200):
+            mid = 0.5 * (lo + hi)
+            if omega2 + g * mid * math.tan(mid * depth) > 0.0:
+                hi = mid
+            else:
+                lo = mid
+        roots.append(0.5 * (lo + hi))
+    return np.asarray(roots)
+
+
+def wavemaker_force_amplitude(kind: str, stroke: float, period: float, depth: float,
+                              hinge_z: float = 0.0, g: float = G, rho: float = 1000.0,
+                              n_modes: int = 60, n: int = 4000) -> float:
+    """Amplitude of the dynamic horizontal force of the water on a paddle per metre width, at
+    the design frequency, in linear wavemaker theory (Dean & Dalrymple 1991, sec. 6.3): the
+    paddle's velocity profile U f(z) (U = omega S / 2) is matched by a progressive mode cosh k z
+    and evanescent modes cos k_n z, each of coefficient int U f e / (k int e^2); on the paddle
+    the pressure -rho d phi/dt of the progressive mode and that of the evanescent ones are in
+    quadrature, so
+    |F| = rho omega sqrt(F_p^2 + F_e^2) with F_p = A_p int cosh kz, F_e = sum C_n int cos k_n z."""
+    k = wavenumber(period, depth, g)
+    kn = evanescent_wavenumbers(period, depth, n_modes, g)
+    z = np.linspace(0.0, depth, n + 1)
+    if kind == "piston":
+        f = np.ones_like(z)
+    elif kind == "flap":
+        f = np.clip((z - hinge_z) / (depth - hinge_z), 0.0, None)
+    else:
+        raise ValueError(f"wavemaker kind must be 'piston' or 'flap', got {kind!r}")
+    u = 0.5 * _omega(period) * stroke
+
+    dz = z[1] - z[0]
+
+    def integral(y):  # the trapezoidal rule (numpy's own is named differently across versions)
+        return float(dz * (y.sum() - 0.5 * (y[0] + y[-1])))
+
+    e0 = np.cosh(k * z)
+    a_p = u * integral(f * e0) / (k * integral(e0 * e0))
+    f_p = a_p * integral(e0)
+    f_e = 0.0
+    for kk in kn:
+        en = np.cos(kk * z)
+        f_e += u * integral(f * en) / (kk * integral(en * en)) * integral(en)
+    return rho * _omega(period) * math.hypot(f_p, f_e)

@@ -10,6 +10,10 @@ the same tank with a 2:1 face standing in its right half. Measured after the wat
   (force gauges, goal within 0.5 %);
 - the pressure on a side wall (wall_pressure gauges) and in the water above the bed at 0.5, 1,
   2 and 3 h (point pressure gauges) against rho g (d - z) (goal within 0.5 %).
+And two wave flumes, a flap and a piston making the breakwater study's wave (T 2.41 s, H 0.06 m,
+d 0.3 m) into a damping zone: the paddle's force at the wave's frequency against linear
+wavemaker theory, and its mean power against the energy flux E c_g of the wave asked for (goal
+within 5 %).
 """
 
 import math
@@ -33,7 +37,11 @@ SAMPLE_EVERY = 0.05  # s: the mean-flow samples
 CELL = 0.05  # m: the mean-flow grid
 NEAR_WALL = 1.0  # m: the region "within 1 m of every wall and face"
 GOALS = {"mean_speed": 0.5e-3, "level_dx": 0.1, "load": 0.005, "pressure": 0.005}
-SCENES = ("tank", "slope")
+SCENES = ("tank", "slope", "flap", "piston")
+PADDLE_WAVE = {"period": 2.41, "height": 0.06, "depth": 0.3}  # the breakwater study's wave
+FLUME_LENGTH, DAMPING_FROM = 10.0, 7.0  # m: the flume, and where its damping zone starts
+PADDLE_END = 12.0  # s: before what the zone sends back reaches the paddle
+GOALS["paddle"] = 0.05
 
 
 class MeanFlow:
@@ -89,7 +97,58 @@ def scene_case(scene: str, dx: float, sph: dict, out: Path, settle: dict | None 
     return data
 
 
+def paddle_case(kind: str, dx: float, sph: dict, out: Path) -> dict:
+    w = PADDLE_WAVE
+    return {"name": f"loads_{kind}", "fluid": {"spacing": dx, "depth": w["depth"]},
+            "geometry": {"walls": [[[-0.5, 0.0], [FLUME_LENGTH, 0.0], [FLUME_LENGTH, 0.7]]],
+                         "wavemaker": {"type": kind, "x": 0.0, "top_z": 0.7,
+                                       "period": w["period"], "height": w["height"],
+                                       "ramp": 2 * w["period"]},
+                         "damping_zone": {"x": [DAMPING_FROM, FLUME_LENGTH]}},
+            "time": {"end": PADDLE_END}, "sph": dict(sph), "output": {"dir": str(out)},
+            "gauges": {"every": 0.01, "points": [{"name": "pad", "kind": "force",
+                                                  "part": "paddle"}]}}
+
+
+def measure_paddle(kind: str, dx: float, sph: dict, out: Path, echo) -> dict:
+    """The paddle's force at the wave's frequency and its mean power, from a ramp and a period
+    after it to the end, against linear wavemaker theory and the energy flux of the wave."""
+    from ...analysis import standing as st
+    from ...analysis import theory
+
+    case = case_from_dict(paddle_case(kind, dx, sph, out), source="validate:loads")
+    run = run_case(case, progress=sys.stderr.isatty(), raise_if_interrupted=True)
+    with xr.open_dataset(out / "gauges.nc") as ds:
+        g = ds.load()
+    w = PADDLE_WAVE
+    t = g["time"].values
+    win = t >= 3 * w["period"]
+    omega = 2 * math.pi / w["period"]
+    _, amp, _ = st.harmonic_fit(t[win], g["pad_fx"].values[win], omega)
+    stroke = theory.stroke_for_height(kind, w["height"], w["period"], w["depth"])
+    force = theory.wavemaker_force_amplitude(kind, stroke, w["period"], w["depth"],
+                                             rho=case.fluid.density, g=case.gravity)
+    # whole periods of the power, so its mean is the period's
+    n_per = math.floor((t[-1] - t[win][0]) / w["period"])
+    pw = t[win][0] + n_per * w["period"]
+    power = float(np.mean(g["pad_power"].values[win & (t <= pw)]))
+    flux = (case.fluid.density * case.gravity * w["height"] ** 2 / 8
+            * theory.group_velocity(w["period"], w["depth"], case.gravity))
+    s = run.summary
+    result = {"scene": kind, "spacing": dx, "n_fluid": s["n_fluid"], "steps": s["steps"],
+              "wall_time_s": s["wall_time_s"], "status": s["status"],
+              "paddle": {"force amplitude": {"value": float(amp[0]), "reference": force,
+                                             "error": float(amp[0]) / force - 1.0},
+                         "mean power": {"value": power, "reference": flux,
+                                        "error": power / flux - 1.0}}}
+    echo(f"{kind} dx {dx:g}: force amplitude {amp[0]:.2f} N/m (linear wavemaker theory "
+         f"{force:.2f}), mean power {power:.3f} W/m (E c_g {flux:.3f})")
+    return result
+
+
 def measure(scene: str, dx: float, sph: dict, out: Path, echo, settle=None) -> dict:
+    if scene in ("flap", "piston"):
+        return measure_paddle(scene, dx, sph, out, echo)
     data = scene_case(scene, dx, sph, out, settle)
     case = case_from_dict(data, source="validate:loads")
     nx, nz = math.ceil(LENGTH / CELL), math.ceil(DEPTH / CELL)
@@ -165,6 +224,12 @@ def run_loads(out: Path, spacings=(0.04, 0.02), scenes=SCENES, sph: dict | None 
     rows = []
     for r in results:
         where = f"{r['scene']}, dx {r['spacing']:g}"
+        for name, v in r.get("paddle", {}).items():
+            rows.append([where, f"paddle {name}", f"{v['value']:.4g} ({100 * v['error']:+.2f} %)",
+                         f"{v['reference']:.4g}, within {100 * GOALS['paddle']:g} %",
+                         _verdict(abs(v["error"]) < GOALS["paddle"])])
+        if "paddle" in r:
+            continue
         for name, v in r["mean_speed"].items():
             rows.append([where, f"mean speed within {NEAR_WALL:g} m of the {name}",
                          f"{1e3 * v['mean']:.2f} mm/s (cell max {1e3 * v['max']:.2f})",
