@@ -126,12 +126,23 @@ def wall_loads(gauges: xr.Dataset, t, win, omega: float, k: float, d: float, sta
     mo = gauges["f_wall_m"].values
     mean, fa, _ = st.harmonic_fit(t[win], np.column_stack([fx, mo])[win], omega)
     kd = k * d
-    out["wall_force_amplitude"] = metric(float(fa[0]), rho_g * standing * math.tanh(kd) / k,
-                                         "N/m", "period-T amplitude of the horizontal force "
-                                         "on the wall; linear theory")
-    out["wall_moment_amplitude"] = metric(
-        float(fa[1]), rho_g * standing * (kd * math.sinh(kd) - math.cosh(kd) + 1)
-        / (k * k * math.cosh(kd)), "N m/m", "about the wall's foot; linear theory")
+    force = rho_g * math.tanh(kd) / k  # per metre of standing amplitude
+    moment = rho_g * (kd * math.sinh(kd) - math.cosh(kd) + 1) / (k * k * math.cosh(kd))
+    out["wall_force_amplitude"] = metric(float(fa[0]), standing * force, "N/m",
+                                         "period-T amplitude of the horizontal force on the "
+                                         "wall; linear theory")
+    out["wall_moment_amplitude"] = metric(float(fa[1]), standing * moment, "N m/m",
+                                          "about the wall's foot; linear theory")
+    # the same theory for the wave the wall itself carries (its run-up wire's amplitude)
+    at_wall = float(a[0])
+    out["wall_force_amplitude_vs_runup"] = metric(float(fa[0]), at_wall * force, "N/m",
+                                                  "linear theory for the run-up's amplitude")
+    out["wall_moment_amplitude_vs_runup"] = metric(float(fa[1]), at_wall * moment, "N m/m",
+                                                   "linear theory for the run-up's amplitude")
+    for z, amp in zip(zs, pa, strict=True):
+        out[f"wall_pressure_amplitude_z{z:.2f}_vs_runup"] = metric(
+            float(amp), float(rho_g * at_wall * np.cosh(k * z) / np.cosh(k * d)), "Pa",
+            "linear theory for the run-up's amplitude")
     out["wall_force_mean"] = metric(float(abs(mean[0])), rho_g * d * d / 2, "N/m",
                                     "the window's mean horizontal force; reference the still "
                                     "water's rho g d^2 / 2 (the difference: the waves' mean)")
