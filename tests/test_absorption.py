@@ -21,7 +21,9 @@ from csph_cli.model.state import FLUID, KIND, U, W, X, new_state
 from csph_cli.run.runner import run_case
 
 PERIOD, DEPTH = 1.2, 0.2
-GAUGES = [0.4, 0.6, 0.8, 1.0]
+# a row over one wave length (1.5 m): its RMS is the flume's wave energy, whatever the nodes'
+# places, which the walls' rows move by fractions of a spacing
+GAUGES = [round(0.3 + 0.1 * i, 2) for i in range(16)]
 
 
 def mini_flume(absorption: str, kind: str = "flap", end: float = 24.0) -> dict:
@@ -71,8 +73,7 @@ def flume_runs(tmp_path_factory):
 def test_with_absorption_the_standing_wave_settles_without_it_it_beats(flume_runs):
     """Over periods 6-20 (after the first return of the wave) the absorbing flume's wave
     energy scatters by a few per cent from period to period; the rigid paddle's
-    re-reflections make it beat (measured: 3.0 % against 15 %; max - min over the mean, 11 %
-    against 49 %)."""
+    re-reflections make it beat (measured over the row: 2.4 % against 12.0 %)."""
     settled = spread(period_rms(flume_runs["active"].out_dir)[6:])
     beating = spread(period_rms(flume_runs["none"].out_dir)[6:])
     assert settled < 0.05

@@ -70,16 +70,18 @@ def polyline(points):
     return [(*points[i], *points[i + 1]) for i in range(len(points) - 1)]
 
 
-def row_behind(seg, into_solid, back, grow=None):
+def row_behind(seg, into_solid, back, grow=None, grow_end=None):
     """The segment moved `back` along the unit normal into_solid and lengthened `grow` (back
-    unless given) at both ends: a boundary row behind a face (layer 0 at back = dx / 2)."""
+    unless given) at its start and `grow_end` (grow unless given) at its end: a boundary row
+    behind a face (layer 0 at back = dx / 2; a negative grow shortens it, at a free end)."""
     grow = back if grow is None else grow
+    grow_end = grow if grow_end is None else grow_end
     x1, z1, x2, z2 = seg
     length = math.hypot(x2 - x1, z2 - z1)
     tx, tz = (x2 - x1) / length, (z2 - z1) / length
     nx, nz = into_solid
     return (x1 + back * nx - grow * tx, z1 + back * nz - grow * tz,
-            x2 + back * nx + grow * tx, z2 + back * nz + grow * tz)
+            x2 + back * nx + grow_end * tx, z2 + back * nz + grow_end * tz)
 
 
 def gap_along(segs, pts, n=401):
@@ -114,14 +116,18 @@ def flume_lines(slope):
 
 
 def flume_rows(slope, dx, grow=None):
-    """Layer 0 of the fixed lines (bed, face, crest): dx / 2 behind each, into the solid, and
-    lengthened dx / 2 (or grow) at both ends."""
+    """Layer 0 of the fixed lines (bed, face, crest): dx / 2 behind each, into the solid,
+    lengthened dx / 2 (or grow) where lines meet (the toe, the face's top) and shortened dx / 2
+    at the free ends (the bed's two ends, behind the paddle beyond its one row and under the
+    solid's back, and the crest's end at the flume's end), where the solid ends with the line."""
     bed, _paddle, face, crest = flume_lines(slope)
     c = cot(slope)
     into_face = (1.0 / math.hypot(1.0, c), -c / math.hypot(1.0, c))  # right of toe -> top
-    return [row_behind(bed, (0.0, -1.0), 0.5 * dx, grow),
-            row_behind(face, into_face, 0.5 * dx, grow),
-            row_behind(crest, (0.0, -1.0), 0.5 * dx, grow)]
+    joint = 0.5 * dx if grow is None else grow
+    free = -0.5 * dx if grow is None else grow
+    return [row_behind(bed, (0.0, -1.0), 0.5 * dx, free, free),
+            row_behind(face, into_face, 0.5 * dx, joint, joint),
+            row_behind(crest, (0.0, -1.0), 0.5 * dx, joint, free)]
 
 
 def in_the_water(slope, x, z):
@@ -166,20 +172,24 @@ def test_still_tank_wall_particles():
     s = build_scene(tank_case(dx, 0.5))
     b = s.fixed
     # the one row of the paper's walls: each wall moved dx / 2 away from the water (x = -dx/2,
-    # z = -dx/2, x = 1 + dx/2) and lengthened dx / 2 at both ends, so the corners are filled
-    left, bed, right = polyline(TANK)
-    rows = [row_behind(left, (-1.0, 0.0), 0.5 * dx), row_behind(bed, (0.0, -1.0), 0.5 * dx),
-            row_behind(right, (1.0, 0.0), 0.5 * dx)]
+    # z = -dx/2, x = 1 + dx/2), lengthened dx / 2 where two meet, so the corners are filled,
+    # and shortened dx / 2 at the walls' free tops, where the solid ends with the line
+    left, bed, right = polyline(TANK)  # the left wall runs down from its top, the right one up
+    half = 0.5 * dx
+    rows = [row_behind(left, (-1.0, 0.0), half, -half, half),
+            row_behind(bed, (0.0, -1.0), half),
+            row_behind(right, (1.0, 0.0), half, half, -half)]
     assert np.allclose(s.leak_lines, rows, atol=1e-12)
     assert np.max(seg_distance(b[:, 0], b[:, 1], rows)) < 1e-12  # on the rows
     d = seg_distance(b[:, 0], b[:, 1], polyline(TANK))
-    # half a spacing behind the walls (the two bed corners and the two lengthened tops lie
-    # diagonally off a wall's end), none on the water's side
+    # half a spacing behind the walls (the two bed corners lie diagonally off a wall's end),
+    # none on the water's side, none above the walls' tops
     assert np.all((np.abs(d - 0.5 * dx) < 1e-12) | (np.abs(d - math.sqrt(0.5) * dx) < 1e-12))
     assert np.all((b[:, 0] < 0.0) | (b[:, 0] > 1.0) | (b[:, 1] < 0.0))
-    assert np.sum(np.abs(d - 0.5 * dx) > 1e-12) == 4
-    # 0.85 / dx + 1 per side wall, 1.05 / dx + 1 on the bed, two shared corners
-    assert b.shape[0] == 18 + 22 + 18 - 2
+    assert np.sum(np.abs(d - 0.5 * dx) > 1e-12) == 2
+    assert b[:, 1].max() == pytest.approx(0.8 - 0.5 * dx, abs=1e-12)
+    # 0.8 / dx + 1 per side wall, 1.05 / dx + 1 on the bed, two shared corners
+    assert b.shape[0] == 17 + 22 + 17 - 2
     nn = np.hypot(b[:, None, 0] - b[None, :, 0], b[:, None, 1] - b[None, :, 1])
     np.fill_diagonal(nn, np.inf)
     assert np.allclose(nn.min(axis=1), dx, rtol=1e-9)

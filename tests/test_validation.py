@@ -20,9 +20,23 @@ def synthetic_gauges(tmp_path, offset=-0.004, noise=0.0):
     t = np.arange(0.0, 14.0 + 1e-9, zh.SAMPLE_EVERY)
     rng = np.random.default_rng(0)
     data = {}
+    rho_g, d, H = zh.RHO_G, f["depth"], f["height"]
+    wall = np.cos(omega * t)  # the standing wave at the wall, eq. (19): eta = H cos(omega t)
     for g in case.gauges.points:
-        X = f["wall_x"] - g.x
-        if g.kind == "surface":
+        X = f["wall_x"] - g.x if g.x is not None else 0.0
+        if g.kind == "runup":
+            data[g.name] = xr.DataArray(H * wall + offset, dims="time")
+        elif g.kind == "wall_pressure":
+            p = rho_g * (d - g.z) + rho_g * H * np.cosh(k * g.z) / np.cosh(k * d) * wall
+            data[f"{g.name}_p"] = xr.DataArray(p, dims="time", attrs={"gauge_z": g.z})
+        elif g.kind == "force":  # the water pushes the wall at the far end towards +x
+            kd = k * d
+            force = rho_g * d * d / 2 + rho_g * H * math.tanh(kd) / k * wall
+            moment = -(rho_g * d ** 3 / 6 + rho_g * H * (kd * math.sinh(kd) - math.cosh(kd) + 1)
+                       / (k * k * math.cosh(kd)) * wall)
+            data[f"{g.name}_fx"] = xr.DataArray(force, dims="time")
+            data[f"{g.name}_m"] = xr.DataArray(moment, dims="time")
+        elif g.kind == "surface":
             eta = theory.standing_wave_eta(X, t, f["height"], f["period"], f["depth"]) + offset
             data[g.name] = xr.DataArray(eta + noise * rng.standard_normal(t.size), dims="time",
                                         attrs={"gauge_x": g.x})
@@ -83,6 +97,16 @@ def test_exact_standing_wave_gives_zero_error(tmp_path):
     vs = m["standing_amplitude_wall_fit_vs_linear_window"]
     assert vs["reference"] == lin
     assert vs["error_percent"] == pytest.approx(100 * (f["height"] / lin - 1), rel=1e-3)
+    # the wall's run-up, pressures and load of that exact wave against linear theory
+    wall = {k: v for k, v in m.items() if k.startswith(("runup", "wall_pressure", "wall_force",
+                                                         "wall_moment"))}
+    n_pressures = sum(k.startswith("wall_pressure") and not k.endswith("_vs_runup") for k in m)
+    assert n_pressures == 6  # every 0.1 m up the wall from 0.1 m, below the still level
+    # run-up; each pressure against the fitted and the run-up's amplitude; force and moment
+    # both ways; the mean force
+    assert len(wall) == 1 + 2 * n_pressures + 5
+    for key, v in wall.items():
+        assert abs(v["error_percent"]) < 0.01, (key, v)
     assert m["mean_level_offset"]["value"] == pytest.approx(-0.004, abs=1e-9)
     # the gauge at 0.40 m below still water sits at z = 0.25: linear theory 0.226 m/s
     lin = m["U_linear_theory_same_point"]["value"]

@@ -61,22 +61,51 @@ def fluid_side(segments: np.ndarray, fluid: np.ndarray, dx: float) -> np.ndarray
 ROW_OFFSET = 0.5  # layer 0 lies this many spacings behind the face
 
 
+def free_ends(segments: np.ndarray, others: np.ndarray, tol: float,
+              paddle: np.ndarray | None = None, paddle_reach: float = 0.0) -> np.ndarray:
+    """(k, 2): whether each segment's start and end meet no other segment of `segments` or
+    `others` (a wall's top, a bed's end). There the solid ends with the line: its rows stop
+    half a spacing short of the end instead of running on to fill a corner, where they would
+    stand up into the air or the water beyond it. An end within paddle_reach of the paddle's
+    line (a bed running under the paddle's rows) is no free end: its rows run on under them."""
+    every = np.concatenate([segments, others]) if others.size else segments
+    out = np.ones((segments.shape[0], 2), dtype=bool)
+    for i, seg in enumerate(segments):
+        for e, (x, z) in enumerate((seg[:2], seg[2:])):
+            if paddle is not None and paddle.shape[0] and geo.distance_to_segments(
+                    np.array([x]), np.array([z]), paddle)[0] < paddle_reach:
+                out[i, e] = False
+                continue
+            for j, other in enumerate(every):
+                if j == i:
+                    continue
+                d = geo.distance_to_segments(np.array([x]), np.array([z]), other[None, :])[0]
+                if d < tol:
+                    out[i, e] = False
+                    break
+    return out
+
+
 def lay(segments: np.ndarray, into_fluid: np.ndarray, dx: float, n_layers: int,
-        extend_ends: bool = True) -> Layers:
+        extend_ends: bool = True, free: np.ndarray | None = None) -> Layers:
     """n_layers rows of points along each segment, row k moved (k + 1/2) dx against its normal
     (behind the face, which is the line itself). Points
     of a lengthened end lie beyond the line's corner: their normal points at that corner, so
     mDBC's ghost node lands in the water diagonally, not beside it."""
     pts, nrm, dist = [], [], []
-    for (x1, z1, x2, z2), (nx, nz) in zip(segments, into_fluid, strict=True):
+    if free is None:
+        free = np.zeros((segments.shape[0], 2), dtype=bool)
+    for (x1, z1, x2, z2), (nx, nz), (free1, free2) in zip(segments, into_fluid, free,
+                                                          strict=True):
         ex, ez = x2 - x1, z2 - z1
         length = np.hypot(ex, ez)
         tx, tz = ex / length, ez / length
         for k in range(n_layers):
             back = (k + ROW_OFFSET) * dx
-            grow = back if extend_ends else 0.0
-            a = np.array([x1 - grow * tx - back * nx, z1 - grow * tz - back * nz])
-            b = np.array([x2 + grow * tx - back * nx, z2 + grow * tz - back * nz])
+            grow1 = -ROW_OFFSET * dx if free1 else (back if extend_ends else 0.0)
+            grow2 = -ROW_OFFSET * dx if free2 else (back if extend_ends else 0.0)
+            a = np.array([x1 - grow1 * tx - back * nx, z1 - grow1 * tz - back * nz])
+            b = np.array([x2 + grow2 * tx - back * nx, z2 + grow2 * tz - back * nz])
             row = geo.points_along(np.array([[*a, *b]]), dx)
             along = (row[:, 0] - x1) * tx + (row[:, 1] - z1) * tz
             # nearest point of the line: its foot, or the end beyond which the point lies
@@ -161,16 +190,20 @@ def not_in_fluid(layers: Layers, segments: np.ndarray, into_fluid: np.ndarray,
     return ~(front_over | (front_beyond & ~on_a_line))
 
 
-def first_rows(lines: np.ndarray, into_fluid: np.ndarray, dx: float) -> np.ndarray:
+def first_rows(lines: np.ndarray, into_fluid: np.ndarray, dx: float,
+               free: np.ndarray) -> np.ndarray:
     """The lines of layer 0: each line moved half a spacing behind its face and lengthened as
-    far at both ends, so that the rows of two lines meeting at a corner still close it. Fluid
-    that crosses one has gone through the boundary (a leak); between the face and layer 0 it
-    has only pressed on it."""
+    far at both ends, so that the rows of two lines meeting at a corner still close it, or
+    shortened as far at a free end (free_ends), where the solid ends. Fluid that crosses one
+    has gone through the boundary (a leak); between the face and layer 0 it has only pressed on
+    it."""
     e = lines[:, 2:] - lines[:, :2]
     t = e / np.hypot(e[:, 0], e[:, 1])[:, None]
     shift = -ROW_OFFSET * dx * into_fluid
-    grow = ROW_OFFSET * dx * t
-    return np.column_stack([lines[:, :2] + shift - grow, lines[:, 2:] + shift + grow])
+    sign = np.where(free, -1.0, 1.0)
+    grow1 = ROW_OFFSET * dx * sign[:, :1] * t
+    grow2 = ROW_OFFSET * dx * sign[:, 1:] * t
+    return np.column_stack([lines[:, :2] + shift - grow1, lines[:, 2:] + shift + grow2])
 
 
 def layered_boundary(wall_segs, bw_segs, bw_poly, paddle_seg, paddle_facing: float,
@@ -185,14 +218,18 @@ def layered_boundary(wall_segs, bw_segs, bw_poly, paddle_seg, paddle_facing: flo
         paddle = lay(paddle_seg, normal, dx, n_layers, extend_ends=False)
         paddle = keep(paddle, paddle.points[:, 1] <= paddle_seg[0, 3] + 1e-9)
     wall_normals = segment_normals(wall_segs) * fluid_side(wall_segs, fluid, dx)[:, None]
-    walls = lay(wall_segs, wall_normals, dx, n_layers)
-    lines, normals = wall_segs, wall_normals
+    others = np.concatenate([bw_segs, paddle_seg]) if bw_poly is not None else paddle_seg
+    reach = (n_layers + ROW_OFFSET) * dx  # how far the paddle's rows stand behind it
+    wall_free = free_ends(wall_segs, others, 0.5 * dx, paddle_seg, reach)
+    walls = lay(wall_segs, wall_normals, dx, n_layers, free=wall_free)
+    lines, normals, free = wall_segs, wall_normals, wall_free
     if bw_poly is not None:
         face_normals = segment_normals(bw_segs)
         mid = 0.5 * (bw_segs[:, :2] + bw_segs[:, 2:]) + 1e-6 * face_normals
         inward = geo.inside_polygon(mid[:, 0], mid[:, 1], bw_poly)
         face_normals[inward] *= -1.0
-        face = lay(bw_segs, face_normals, dx, n_layers)
+        face_free = free_ends(bw_segs, np.concatenate([wall_segs, paddle_seg]), 0.5 * dx)
+        face = lay(bw_segs, face_normals, dx, n_layers, free=face_free)
         # wall rows inside the solid are replaced by the face's rows
         outline = np.column_stack([bw_poly, np.roll(bw_poly, -1, axis=0)])
         inside = geo.inside_polygon(walls.points[:, 0], walls.points[:, 1], bw_poly)
@@ -200,6 +237,7 @@ def layered_boundary(wall_segs, bw_segs, bw_poly, paddle_seg, paddle_facing: flo
         walls = merge(face, keep(walls, ~inside | near), 0.5 * dx)
         lines = np.concatenate([wall_segs, bw_segs])
         normals = np.concatenate([wall_normals, face_normals])
+        free = np.concatenate([wall_free, face_free])
     else:
         walls = merge(walls, empty_layers(), 0.5 * dx)
     dry = not_in_fluid(walls, lines, normals, dx, n_layers)
@@ -215,4 +253,4 @@ def layered_boundary(wall_segs, bw_segs, bw_poly, paddle_seg, paddle_facing: flo
         behind = (walls.points[:, 0] - paddle_seg[0, 0]) * paddle_facing < -0.5 * dx
         above_hinge = walls.points[:, 1] > paddle_seg[0, 1] + 0.5 * dx
         walls = keep(walls, (d >= 0.5 * dx) & ~(behind & above_hinge))
-    return walls, paddle, first_rows(lines, normals, dx)
+    return walls, paddle, first_rows(lines, normals, dx, free)
