@@ -241,3 +241,12 @@ def test_point_gauges_read_the_same_beside_a_wall_as_away_from_it(tmp_path):
     far = mean("eta_far")
     for k in range(4):
         assert abs(mean(f"eta{k}") - far) < 0.25 * dx, (k, mean(f"eta{k}"), far)
+
+
+def test_the_checks_take_wall_gauges_without_a_place():
+    """`csph check`'s warnings pass over a force gauge, which names a part, not a point."""
+    from csph_cli.run.checks import warnings
+
+    case = tank(gauges=[{"name": "f", "kind": "force", "part": "walls.0"},
+                        {"name": "p", "kind": "wall_pressure", "x": 0.0, "z": 0.2}])
+    assert isinstance(warnings(case, build_scene(case)), list)

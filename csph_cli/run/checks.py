@@ -48,6 +48,8 @@ def warnings(case: Case, scene: Scene) -> list[str]:
     if case.gauges is not None:
         x_lo, x_hi = float(scene.fluid_x.min()), float(scene.fluid_x.max())
         for g in case.gauges.points:
+            if g.x is None:  # a force gauge names a part, which the scene has checked
+                continue
             if not x_lo - dx <= g.x <= x_hi + dx:
                 out.append(f"gauge {g.name}: x = {g.x:g} is outside the fluid "
                            f"({x_lo:.3g} to {x_hi:.3g})")
