@@ -38,7 +38,10 @@ def mini_flume(absorption: str, kind: str = "flap", end: float = 24.0) -> dict:
         # the rigid paddle's beat over periods 6-20 depends on how the re-reflections' phases
         # fall in this short flume, which the kernel's width moves (at 2.0 dx its swing is
         # 5.6 % against 14 %, while the absorbing run's scatter is 4.1 % against 3.7 %)
-        "sph": {"scheme": "modern", "h_factor": 1.7}, "time": {"end": end},
+        # mDBC walls: there the rigid paddle's beat stands clear of the particle noise over
+        # the row (12.0 % against the absorber's 2.4 %); beside the preset's dynamic walls,
+        # on the layout where the water is as deep as asked, it beats 7 %
+        "sph": {"scheme": "modern", "h_factor": 1.7, "boundary": "mdbc"}, "time": {"end": end},
         "output": {"frames_every": 0},
         "gauges": {"every": 0.02, "points": [{"name": f"e{i}", "kind": "surface", "x": x}
                                              for i, x in enumerate(GAUGES)]},

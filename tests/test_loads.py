@@ -179,9 +179,12 @@ def test_a_scene_without_wall_gauges_resolves_none():
 
 def test_runup_wires_read_the_still_level_at_a_wall_and_on_a_slope(tmp_path):
     """At rest the highest wetted point up a vertical wall and up a 2:1 face is the still
-    level, within the spacing's tenth that the start's settling moves it."""
+    level, within the spacing's tenth that the start's settling moves it (mDBC walls; beside
+    the dynamic boundary's, which hold the water off a sloped face, the wire on the face reads
+    0.8 dx low)."""
     dx, d = 0.05, 0.3
     case = case_from_dict({
+        "sph": {"boundary": "mdbc"},
         "name": "r", "fluid": {"spacing": dx, "depth": d},
         "geometry": {"walls": [[[0.0, 0.6], [0.0, 0.0], [3.0, 0.0], [3.0, 0.6]]],
                      "breakwater": {"toe_x": 2.0, "slope": "2:1", "crest_z": 0.5}},

@@ -27,13 +27,15 @@ MODERN = {
     # impacts, where full mDBC lets particles through); h = 2.0 dx instead of DualSPHysics'
     # 1.7, since the contact guard at the mDBC paddle (mdbc_guard) holds its film: the flap
     # makes its height (100.2 % at 1 m), the loss falls with dx (0.77 % per m at dx 0.02
-    # against 1.14 %), the Zhang standing wave is within 5 % of H, at 1.05x the cost; mDBC on
-    # the walls too, with the same guard: the dynamic boundary's walls drive a steady current
-    # in still water beside them (mm/s to cm/s, docs/verification/walls.md), mDBC's do not
+    # against 1.14 %), the Zhang standing wave is within 5 % of H, at 1.05x the cost. The
+    # walls stay dynamic: mDBC walls keep still water stiller beside them (0.18 against
+    # 0.27 mm/s at dx 0.02, 0.6 against 2-26 mm/s at dx 0.03) but their contact guard does not
+    # hold breaking run-up or overtopped water everywhere (the stability matrix's
+    # slope_breaking and zhang_H0.18 stopped; docs/verification/loads.md)
     **PAPER,
     "kernel": "wendland", "h_factor": 2.0, "xsph": 0.0, "shepard_every": 0,
-    "shepard_form": "hydrostatic", "paddle_boundary": "same",
-    "boundary": "mdbc", "density_diffusion": {"type": "fourtakas", "delta": 0.1},
+    "shepard_form": "hydrostatic", "paddle_boundary": "mdbc",
+    "boundary": "dynamic", "density_diffusion": {"type": "fourtakas", "delta": 0.1},
     "integrator": "pec", "cfl": 0.3, "out_of_range": "retire",
     "density_range": [0.7, 1.3], "viscosity": "laminar",
 }
