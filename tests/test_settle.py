@@ -20,6 +20,7 @@ def still_tank(tmp_path, settle=None, dx=0.04):
     if settle:
         fluid["settle"] = settle
     return case_from_dict({"name": "s", "fluid": fluid, "geometry": {"walls": [TANK]},
+                           "sph": {"boundary": "mdbc"},
                            "time": {"end": 2.0}, "output": {"dir": str(tmp_path)},
                            "gauges": {"every": 0.01, "points": [
                                {"name": "eta", "kind": "surface", "x": 0.5}]}})

@@ -152,19 +152,19 @@ def test_still_tank_validation_end_to_end_short(tmp_path):
     assert m["velocity_noise"]["value"] < 0.2
     assert abs(m["bed_pressure_at_gauge_depth"]["error_percent"]) < 15
     assert (tmp_path / "st" / "report.md").exists()
-    # the modern scheme with dynamic walls: the bed's own pressure (against rho g (d + dx/2)
-    # at its first row), and a surface that holds still
+    # the modern scheme (dynamic walls): the bed's own pressure (against rho g (d + dx/2) at
+    # its first row), and a surface that holds still
     r = run_still_tank(tmp_path / "sm", spacing=0.05, end=1.5, echo=lambda *a: None,
-                       sph={"scheme": "modern", "boundary": "dynamic"})
+                       sph={"scheme": "modern"})
     m = r["metrics"]
     assert m["wall_penetration"]["value"] == 0
     assert abs(m["bed_pressure_boundary"]["error_percent"]) < 5
     assert abs(m["surface_drift_after_1s_dx"]["value"]) < 0.1
     assert m["surface_oscillation_after_1s_dx"]["value"] < 0.1
-    # its mDBC walls (the preset): the bed's pressure closer still; their start swings more
-    # (0.24 dx after 1 s at dx 0.02, docs/verification/loads.md), which is not asked here
+    # with mDBC walls: the bed's pressure closer still; their start swings more (0.24 dx
+    # after 1 s at dx 0.02, docs/notes/2026-12-21-walls.md), which is not asked here
     r = run_still_tank(tmp_path / "sd", spacing=0.05, end=1.5, echo=lambda *a: None,
-                       sph={"scheme": "modern"})
+                       sph={"scheme": "modern", "boundary": "mdbc"})
     m = r["metrics"]
     assert m["wall_penetration"]["value"] == 0
     assert abs(m["bed_pressure_boundary"]["error_percent"]) < 2.5
