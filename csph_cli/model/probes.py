@@ -15,24 +15,21 @@ from .state import FLUID, KIND, MASS, RETIRED, RHO, P, U, W, X, Z
 
 @serial
 def interpolate_at(S, prm, cstart, xp, zp):
-    """At (xp, zp): the wet fraction sum_f V W / (1 - sum_w V W) (the fluid's share of the
-    kernel that walls leave: 1 in water beside a wall as far from it) and u, w, p from the
-    fluid by the first-order corrected interpolation (Liu & Liu 2006; exact for linear
-    fields, so a support cut by a wall or the surface does not shift the reading), Shepard
-    averages where the fluid around does not fix a gradient (boundary_mdbc.py's test).
-    Lennard-Jones walls: the fluid's kernel sum and Shepard averages."""
+    """At (xp, zp): u, w, p from the fluid by the first-order corrected interpolation (Liu &
+    Liu 2006; exact for linear fields, so a support cut by a wall or the surface does not
+    shift the reading), Shepard averages where the fluid around does not fix a gradient
+    (boundary_mdbc.py's test); NaN with no fluid around. Lennard-Jones walls: Shepard
+    averages."""
     h, sigma = prm[H], prm[SIGMA]
     reach = int(prm[CELL_REACH])
     support2 = 4.0 * h * h
-    wall = 0.0
     a00 = a01 = a02 = a10 = a11 = a12 = a20 = a21 = a22 = 0.0
     bu0 = bu1 = bu2 = bw0 = bw1 = bw2 = bp0 = bp1 = bp2 = 0.0
     ix, iz = cell_coords(xp, zp, prm)
     for jz in range(iz - reach, iz + reach + 1):
         first, last = row_span(cstart, prm, ix, jz, reach)
         for b in range(first, last):
-            kind = S[KIND, b]
-            if kind == RETIRED:
+            if S[KIND, b] != FLUID:
                 continue
             dx = xp - S[X, b]
             dz = zp - S[Z, b]
@@ -42,9 +39,6 @@ def interpolate_at(S, prm, cstart, xp, zp):
             r = math.sqrt(r2)
             v = S[MASS, b] / S[RHO, b]
             w = v * cubic_w(r / h, sigma)
-            if kind != FLUID:
-                wall += w
-                continue
             f = v * cubic_grad_factor(r / h, r, h, sigma)
             gx, gz = f * dx, f * dz
             ex, ez = -dx, -dz
@@ -68,19 +62,51 @@ def interpolate_at(S, prm, cstart, xp, zp):
             bp1 += p_b * gx
             bp2 += p_b * gz
     if a00 <= 0.0:
-        return 0.0, math.nan, math.nan, math.nan
+        return math.nan, math.nan, math.nan
     if int(prm[BOUNDARY]) == BOUNDARY_LJ:
         # the paper's walls: eq. (10) carries the load in the rows next to them, so the
         # water's pressure there is no field to extend; Shepard averages, as the paper's
-        return a00, bu0 / a00, bw0 / a00, bp0 / a00
-    wet = a00 / max(1.0 - wall, 0.2)  # a point inside the solid has no fluid share to find
+        return bu0 / a00, bw0 / a00, bp0 / a00
     u = ghost_extrapolation(a00, a01, a02, a10, a11, a12, a20, a21, a22, bu0, bu1, bu2, h,
                             0.0, 0.0, 0.0, 0.0)
     w = ghost_extrapolation(a00, a01, a02, a10, a11, a12, a20, a21, a22, bw0, bw1, bw2, h,
                             0.0, 0.0, 0.0, 0.0)
     p = ghost_extrapolation(a00, a01, a02, a10, a11, a12, a20, a21, a22, bp0, bp1, bp2, h,
                             0.0, 0.0, 0.0, 0.0)
-    return wet, u, w, p
+    return u, w, p
+
+
+@serial
+def wet_fraction(S, prm, cstart, xp, zp):
+    """At (xp, zp): sum_f V W / (1 - sum_w V W), the fluid's share of the kernel that walls
+    leave (1 in water beside a wall as far from it); the fluid's kernel sum alone beside
+    Lennard-Jones walls. What the surface and run-up scans read, without interpolate_at's
+    corrected values."""
+    h, sigma = prm[H], prm[SIGMA]
+    reach = int(prm[CELL_REACH])
+    support2 = 4.0 * h * h
+    fluid = 0.0
+    wall = 0.0
+    ix, iz = cell_coords(xp, zp, prm)
+    for jz in range(iz - reach, iz + reach + 1):
+        first, last = row_span(cstart, prm, ix, jz, reach)
+        for b in range(first, last):
+            kind = S[KIND, b]
+            if kind == RETIRED:
+                continue
+            dx = xp - S[X, b]
+            dz = zp - S[Z, b]
+            r2 = dx * dx + dz * dz
+            if r2 >= support2:
+                continue
+            w = S[MASS, b] / S[RHO, b] * cubic_w(math.sqrt(r2) / h, sigma)
+            if kind == FLUID:
+                fluid += w
+            else:
+                wall += w
+    if int(prm[BOUNDARY]) == BOUNDARY_LJ:
+        return fluid
+    return fluid / max(1.0 - wall, 0.2)  # a point inside the solid has no fluid share to find
 
 
 @serial
@@ -91,12 +117,12 @@ def surface_level(S, prm, cstart, xp, z_lo, z_hi, dz):
     the last wet and first dry sample; NaN if the column is dry at z_lo.
     """
     prev_z = z_lo
-    prev_w, _, _, _ = interpolate_at(S, prm, cstart, xp, z_lo)
+    prev_w = wet_fraction(S, prm, cstart, xp, z_lo)
     if prev_w < 0.5:
         return math.nan
     z = z_lo + dz
     while z <= z_hi:
-        wz, _, _, _ = interpolate_at(S, prm, cstart, xp, z)
+        wz = wet_fraction(S, prm, cstart, xp, z)
         if wz < 0.5:
             return prev_z + (prev_w - 0.5) / (prev_w - wz) * (z - prev_z)
         prev_z, prev_w = z, wz
@@ -112,13 +138,13 @@ def runup_level(S, prm, cstart, x0, z0, tx, tz, nx, nz, offset, length, ds):
     water's surface crosses the wire; the start's height if the start is dry, the wire's end
     if the water reaches it."""
     px, pz = x0 + offset * nx, z0 + offset * nz
-    wet, _, _, _ = interpolate_at(S, prm, cstart, px, pz)
+    wet = wet_fraction(S, prm, cstart, px, pz)
     if wet < 0.5:
         return pz
     prev_s, prev_w = 0.0, wet
     s = ds
     while s <= length:
-        wet, _, _, _ = interpolate_at(S, prm, cstart, px + s * tx, pz + s * tz)
+        wet = wet_fraction(S, prm, cstart, px + s * tx, pz + s * tz)
         if wet < 0.5:
             s_wet = prev_s + (prev_w - 0.5) / (prev_w - wet) * (s - prev_s)
             return pz + s_wet * tz
@@ -150,7 +176,7 @@ def sample_points(S, prm, cstart, xs, zs, kinds, z_hi, dz, out):
             out[g, 0] = surface_level(S, prm, cstart, xs[g], zs[g], z_hi, dz)
             out[g, 1] = math.nan
         else:
-            wsum, u, w, p = interpolate_at(S, prm, cstart, xs[g], zs[g])
+            u, w, p = interpolate_at(S, prm, cstart, xs[g], zs[g])
             if kinds[g] == 1:
                 out[g, 0], out[g, 1] = u, w
             else:
