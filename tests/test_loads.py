@@ -3,6 +3,8 @@ windows they are summed over (scene/wall_gauges.py), and force / wall-pressure g
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pytest
 import xarray as xr
@@ -179,10 +181,10 @@ def test_a_scene_without_wall_gauges_resolves_none():
 
 def test_runup_wires_read_the_still_level_at_a_wall_and_on_a_slope(tmp_path):
     """At rest the highest wetted point up a vertical wall is the still level, within the
-    spacing's tenth that the start's settling moves it, and up a 2:1 face within half a spacing
-    (mDBC walls; measured 0.35 dx low here, 0.4-0.7 dx over later seconds: the lattice meets
-    the face in steps of 0.5-1.4 dx; beside the dynamic boundary's walls, which hold the water
-    off a sloped face, the wire on the face reads 0.8 dx low)."""
+    spacing's tenth that the start's settling moves it, and up a 2:1 face too (mDBC walls;
+    measured here: 0.15 dx low at the wall, 0.04-0.08 dx on the face over 6 s; read at a wet
+    fraction of 1/2 the face's wire was 0.47 dx low, the wedge of water beside it giving 0.27
+    at a level surface)."""
     dx, d = 0.05, 0.3
     case = case_from_dict({
         "sph": {"boundary": "mdbc"},
@@ -200,7 +202,7 @@ def test_runup_wires_read_the_still_level_at_a_wall_and_on_a_slope(tmp_path):
     late = g.time.values >= 0.5
     level = float(g.eta.values[late].mean())
     assert float(g.wall.values[late].mean()) == pytest.approx(level, abs=0.3 * dx)
-    assert float(g.face.values[late].mean()) == pytest.approx(level, abs=0.5 * dx)
+    assert float(g.face.values[late].mean()) == pytest.approx(level, abs=0.2 * dx)
     assert abs(level) < 0.2 * dx
     assert g.face.attrs["units"] == "m"
 
@@ -300,7 +302,7 @@ def test_a_runup_wire_bridges_a_gap_in_the_water_but_not_a_drop_above_it():
 
     def wire(bridge):
         return model.runup(0.0, 0.05, 0.0, 1.0, 1.0, 0.0, RUNUP_OFFSET * dx, 0.5, 0.25 * dx,
-                           bridge * dx)
+                           bridge * dx, 0.5)
 
     assert wire(RUNUP_BRIDGE) == pytest.approx(d, abs=0.3 * dx)
     S = model.S
@@ -317,3 +319,21 @@ def test_a_runup_wire_bridges_a_gap_in_the_water_but_not_a_drop_above_it():
     S[st.KIND, gap] = st.RETIRED
     model.sort()
     assert wire(RUNUP_BRIDGE) < 0.15 + dx
+
+
+def test_a_level_surface_s_wet_fraction_beside_a_face():
+    """probes.surface_share: 1/2 beside a vertical wall at any offset (the water is half the
+    open kernel by symmetry); on a face at angle beta, beta / pi at the face itself (the water
+    a wedge of angle beta in the open half-plane), rising towards 1/2 with the offset."""
+    from csph_cli.model.kernel import sigma_2d
+    from csph_cli.model.probes import surface_share
+
+    h = 0.1
+    sigma = sigma_2d(h)
+    for offset in (0.0, 0.25 * h, 0.5 * h):
+        assert surface_share(-1.0, 0.0, offset, h, sigma) == pytest.approx(0.5, abs=1e-9)
+    beta = math.atan(0.5)  # a 2:1 face
+    n = (-math.sin(beta), math.cos(beta))
+    assert surface_share(*n, 0.0, h, sigma) == pytest.approx(beta / math.pi, abs=2e-3)
+    shares = [surface_share(*n, o * h, h, sigma) for o in (0.0, 0.25, 0.5, 1.0)]
+    assert all(a < b < 0.5 for a, b in zip(shares, shares[1:], strict=False))

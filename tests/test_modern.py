@@ -490,10 +490,11 @@ def test_breakwater_layers_lie_in_the_solid_with_normals_out_of_it(slope):
     scene = build_scene(case)
     dx = scene.spacing
     fixed, normals = scene.fixed, scene.fixed_normals
-    # nothing in the water: every fluid particle keeps at least 0.9 dx from every boundary one
+    # nothing in the water: every fluid particle keeps more than half a spacing from every
+    # boundary one (the first row half a spacing behind the face, the fluid anywhere before it)
     d = np.min(np.hypot(scene.fluid_x[:, None] - fixed[None, :, 0],
                         scene.fluid_z[:, None] - fixed[None, :, 1]), axis=1)
-    assert d.min() > 0.85 * dx
+    assert d.min() > 0.5 * dx
     # the face's first row: in the solid, half a spacing behind the face, normals pointing out
     # of it (half a spacing in front of the face along the normal is water)
     poly = scene.breakwater

@@ -4,8 +4,10 @@ Expected counts are worked out from the rules in layout.py's docstring: a case's
 wall faces; the fluid fills a square lattice of spacing dx whose nodes lie half a spacing off the
 paddle (or the leftmost wall) in x and off z = 0, x = x0 + (i + 1/2) dx, z = (j + 1/2) dx; a node
 is filled when its dx-square cell lies below the still level (or inside a block), z + dx/2 <=
-depth, and kept when it is at least GAP = 0.4 dx from every boundary line, in front of the paddle
-and outside the breakwater. So a still tank of depth d holds d / dx rows: exactly the water asked.
+depth, and kept when it is in front of the paddle, outside the breakwater and, beside the
+paper's Lennard-Jones walls, at least GAP = 0.4 dx from every boundary line (beside layered
+walls, anywhere in front of it). So a still tank of depth d holds d / dx rows: exactly the water
+asked.
 
 Boundary particles (layers.py) lie behind the lines: layer k is the line moved (k + 1/2) dx into
 the solid and lengthened as far at both ends; the paper's Lennard-Jones walls used here
@@ -43,13 +45,13 @@ def tank_case(spacing=0.05, depth=0.5, walls=None, blocks=None, gauges=None):
 TOE, CREST, DEPTH, BACK = 1.5, 0.5, 0.3, 3.0
 
 
-def flume_case(slope, spacing=0.02, wm_x=0.0, gauges=None):
+def flume_case(slope, spacing=0.02, wm_x=0.0, gauges=None, scheme="paper"):
     d = {"name": "b", "fluid": {"spacing": spacing, "depth": DEPTH},
          "geometry": {"walls": [[[-0.1, 0.0], [BACK, 0.0]]],
                       "wavemaker": {"type": "flap", "x": wm_x, "top_z": 0.6, "period": 1.5,
                                     "height": 0.03},
                       "breakwater": {"toe_x": TOE, "slope": slope, "crest_z": CREST}},
-         "time": {"end": 1.0}, "sph": {"scheme": "paper"}}
+         "time": {"end": 1.0}, "sph": {"scheme": scheme}}
     if gauges is not None:
         d["gauges"] = {"points": gauges}
     return case_from_dict(d)
@@ -227,11 +229,14 @@ def test_flume_fluid_outside_solid_and_behind_nothing(slope):
     assert np.allclose(z / dx - 0.5, np.round(z / dx - 0.5), atol=1e-9)
 
 
+@pytest.mark.parametrize("scheme, gap", [("paper", GAP), ("modern", 0.0)])
 @pytest.mark.parametrize("slope", SLOPES)
-def test_flume_fluid_fills_up_to_the_face(slope):
-    """Every lattice row below still water is full from the paddle to GAP dx off the face."""
+def test_flume_fluid_fills_up_to_the_face(slope, scheme, gap):
+    """Every lattice row below still water is full from the paddle to the face: beside the
+    paper's Lennard-Jones walls up to GAP dx off it, beside the modern preset's layered (mDBC)
+    walls up to the last node in front of it, so that the rows hold the water up to the face."""
     dx = 0.02
-    s = build_scene(flume_case(slope, dx))
+    s = build_scene(flume_case(slope, dx, scheme=scheme))
     x, z = s.fluid_x, s.fluid_z
     # rows z = (j + 1/2) dx with (j + 1) dx <= DEPTH: j = 0..14, DEPTH / dx = 15 rows
     rows = [j for j in range(0, 100) if (j + 1) * dx <= DEPTH + 1e-12]
@@ -241,8 +246,8 @@ def test_flume_fluid_fills_up_to_the_face(slope):
     for j in rows:
         zj = (j + 0.5) * dx
         # columns x = (i + 1/2) dx from i = 0 (half a spacing off the paddle) to the largest
-        # with (face_x - x) sin(angle) >= GAP dx
-        k_max = math.floor((face_x(slope, zj) - GAP * dx / sin_a) / dx - 0.5 + 1e-9)
+        # with (face_x - x) sin(angle) >= gap dx (and > 0)
+        k_max = math.floor((face_x(slope, zj) - max(gap * dx, 1e-9) / sin_a) / dx - 0.5 + 1e-9)
         xr = np.sort(x[np.abs(z - zj) < 1e-9])
         assert np.allclose(xr, dx * (np.arange(0, k_max + 1) + 0.5), atol=1e-9), (slope, zj)
     top = (rows[-1] + 0.5) * dx
@@ -438,7 +443,7 @@ def test_jitter_moves_particles_off_the_lattice_within_bounds():
     """fluid.jitter: every particle within jitter dx of its node in x and z, none closer than
     the start gap to a line, the count and the still level's rows unchanged, and the same
     offsets every time (a fixed seed)."""
-    from csph_cli.scene.layout import GAP
+    from csph_cli.scene.layout import LJ_GAP
 
     dx, j = 0.02, 0.2
     base = build_scene(flume_case("2:1", spacing=dx))
@@ -456,7 +461,7 @@ def test_jitter_moves_particles_off_the_lattice_within_bounds():
     segs = np.array([[-0.1, 0.0, BACK, 0.0]])
     near_bed = shaken.fluid_x > 0.1
     assert np.min(seg_distance(shaken.fluid_x[near_bed], shaken.fluid_z[near_bed], segs)) \
-        >= GAP * dx - 1e-12
+        >= LJ_GAP * dx - 1e-12
 
 
 def test_jitter_beyond_a_quarter_spacing_is_refused():

@@ -13,7 +13,7 @@ from .kernel import sigma_2d, sigma_wendland_2d
 from .loads import boundary_reactions
 from .loop_modern import PEC, PREDICTOR_CORRECTOR, SYMPLECTIC, advance_modern
 from .paddle import move_paddle
-from .probes import gauge_buffer, runup_level, sample_points
+from .probes import gauge_buffer, runup_level, sample_points, surface_share
 from .state import (
     FIXED,
     FLUID,
@@ -371,10 +371,18 @@ class Model:
 
         return sample
 
-    def runup(self, x0, z0, tx, tz, nx, nz, offset, length, ds, bridge) -> float:
+    def runup(self, x0, z0, tx, tz, nx, nz, offset, length, ds, bridge, share) -> float:
         """The run-up's height along a face now (probes.runup_level)."""
         return runup_level(self.S, self.prm, self.cstart, x0, z0, tx, tz, nx, nz, offset,
-                           length, ds, bridge)
+                           length, ds, bridge, share)
+
+    def surface_share(self, nx, nz, offset) -> float:
+        """The wet fraction a run-up wire `offset` in front of a face reads the surface at: a
+        level surface's there (probes.surface_share); 1/2 beside Lennard-Jones walls, whose wet
+        fraction is the fluid's sum alone and whose water stands off the face."""
+        if int(self.prm[pm.BOUNDARY]) == pm.BOUNDARY_LJ:
+            return 0.5
+        return surface_share(nx, nz, offset, float(self.prm[pm.H]), float(self.prm[pm.SIGMA]))
 
     def fluid_mass(self) -> float:
         """Total mass of the fluid still in play."""

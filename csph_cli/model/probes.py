@@ -131,26 +131,26 @@ def surface_level(S, prm, cstart, xp, z_lo, z_hi, dz):
 
 
 @serial
-def runup_level(S, prm, cstart, x0, z0, tx, tz, nx, nz, offset, length, ds, bridge):
+def runup_level(S, prm, cstart, x0, z0, tx, tz, nx, nz, offset, length, ds, bridge, share):
     """Run-up along a face, as a wire `offset` in front of it reads it: from (x0, z0) on the
     face (the wire at (x0, z0) + offset (nx, nz)), up along (tx, tz) in steps ds, the height
-    where the water's surface crosses the wire (wet fraction 1/2) for the last time before a
-    dry stretch longer than `bridge`: a shorter dry stretch in the water (the gaps between the
-    particles that slide down a wall) does not end the wetted length, a drop farther up does
-    not extend it. The start's height if the start is dry, the wire's end if the water reaches
-    it."""
+    where the water's surface crosses the wire (the wet fraction falls through `share`, what a
+    level surface gives there: surface_share) for the last time before a dry stretch longer
+    than `bridge`: a shorter dry stretch in the water (the gaps between the particles that
+    slide down a wall) does not end the wetted length, a drop farther up does not extend it.
+    The start's height if the start is dry, the wire's end if the water reaches it."""
     px, pz = x0 + offset * nx, z0 + offset * nz
     wet = wet_fraction(S, prm, cstart, px, pz)
-    if wet < 0.5:
+    if wet < share:
         return pz
     prev_s, prev_w = 0.0, wet
     s_wet = -1.0  # where the wire last went dry, along it (-1: wet so far)
     s = ds
     while s <= length:
         wet = wet_fraction(S, prm, cstart, px + s * tx, pz + s * tz)
-        if wet < 0.5 <= prev_w:
-            s_wet = prev_s + (prev_w - 0.5) / (prev_w - wet) * (s - prev_s)
-        elif wet >= 0.5:
+        if wet < share <= prev_w:
+            s_wet = prev_s + (prev_w - share) / (prev_w - wet) * (s - prev_s)
+        elif wet >= share:
             s_wet = -1.0
         if s_wet >= 0.0 and s - s_wet > bridge:
             return pz + s_wet * tz
@@ -159,6 +159,33 @@ def runup_level(S, prm, cstart, x0, z0, tx, tz, nx, nz, offset, length, ds, brid
     if s_wet >= 0.0:
         return pz + s_wet * tz
     return pz + length * tz
+
+
+@serial
+def surface_share(nx, nz, offset, h, sigma):
+    """The wet fraction (wet_fraction's, beside layered walls) at a point `offset` in front of a
+    straight face of normal (nx, nz) into the water, at the height of a level surface: the
+    kernel's integral over the water (below the point, in front of the face) over that in front
+    of the face. 1/2 at a vertical wall; less on a sloped face, where the water beside the point
+    is a wedge, so that a threshold of 1/2 puts the surface there half a spacing low (dx 0.05,
+    a 2:1 face: the share is 0.27). A midpoint rule on 400 x 400 cells of the support's
+    square."""
+    m = 400
+    step = 4.0 * h / m
+    water = 0.0
+    open_ = 0.0
+    for i in range(m):
+        x = -2.0 * h + (i + 0.5) * step
+        for j in range(m):
+            z = -2.0 * h + (j + 0.5) * step
+            w = cubic_w(math.sqrt(x * x + z * z) / h, sigma)
+            if w == 0.0:
+                continue
+            if x * nx + z * nz >= -offset:
+                open_ += w
+                if z < 0.0:
+                    water += w
+    return water / open_
 
 
 @serial

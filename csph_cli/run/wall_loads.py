@@ -19,15 +19,18 @@ class WallLoads:
         # no load kernel where only run-up wires are asked for
         self.sample = model.load_sampler(wanted) if wanted.size else None
         self.dx = model.physics.spacing
+        # each wire's threshold: the wet fraction a level surface gives beside its face
+        self.shares = [model.surface_share(*g.normal, RUNUP_OFFSET * self.dx)
+                       if g.kind == "runup" else 0.0 for g in gauges]
 
     def values(self) -> dict[str, float]:
         out = self.sample() if self.sample is not None else None
         values = {}
-        for g, ids in zip(self.gauges, self.ids, strict=True):
+        for g, ids, share in zip(self.gauges, self.ids, self.shares, strict=True):
             if g.kind == "runup":
                 (x0, z0), (tx, tz), (nx, nz) = g.start, g.along, g.normal
                 z = self.model.runup(x0, z0, tx, tz, nx, nz, RUNUP_OFFSET * self.dx, g.length,
-                                     0.25 * self.dx, RUNUP_BRIDGE * self.dx)
+                                     0.25 * self.dx, RUNUP_BRIDGE * self.dx, share)
                 values[g.name] = z - self.still
                 continue
             fx, fz, x, z, u, w = (out[row, ids] for row in range(6))

@@ -11,8 +11,15 @@ dynamic boundaries hold it and where eq. (10)'s r0 = dx puts it at rest).
 
 A node is filled when its dx-square cell lies below the still-water level or inside a block,
 and wet when it is reachable from the interior without crossing a boundary line (a flood fill
-from the outside marks what is not), in front of the paddle, outside the breakwater and at
-least `GAP` dx from every boundary line.
+from the outside marks what is not), in front of the paddle, outside the breakwater and far
+enough from every boundary line (`start_gap`). Beside layered walls (dynamic, mDBC) that is
+any distance in front of the line: a node whose centre is in the water has more than half its
+cell there, so on a sloped face, where the lattice's nodes fall at every distance from the
+line, the fluid still fills the water up to the face. A gap there leaves a sliver of missing
+water along the face: the fluid's kernel sums are short by up to 15 % (dx 0.04, a 2:1 face)
+and the pressure falls the water into the face at nearly g, which sets still water
+circulating for tens of seconds. Beside the Lennard-Jones walls, whose repulsion reaches a
+spacing from their row (eq. (10), r0 = dx), fluid keeps LJ_GAP dx from the line.
 """
 
 import math
@@ -27,8 +34,8 @@ from . import geometry as geo
 from .layers import layered_boundary
 from .wall_gauges import WallGauge, resolve_wall_gauges
 
-GAP = 0.4  # minimum start distance of fluid from boundary lines, in units of dx (the lattice
-# puts the first row at 0.5 in front of a line it is aligned with)
+LJ_GAP = 0.4  # beside Lennard-Jones walls, the least start distance of fluid from a line, in dx
+# (the lattice puts its first row 0.5 in front of a line it is aligned with)
 MAX_LATTICE_NODES = 50_000_000
 
 
@@ -120,14 +127,15 @@ def build_scene(case: Case) -> Scene:
         raise SceneError(f"geometry.wavemaker.x: {wm.x:g} is at or behind the breakwater toe "
                          f"({geom.breakwater.toe_x:g}); allowed: a paddle seaward of the toe")
 
+    gap = start_gap(case.sph.boundary) * dx
     fx, fz, surf = _wet_lattice(case, segments, paddle_seg, bw_poly, dx, still,
-                                (xmin, xmax, zmin))
+                                (xmin, xmax, zmin), gap)
     if fx.size == 0:
         raise SceneError("fluid: no fluid particle fits inside the walls (check fluid.depth / "
                          "fluid.blocks against geometry.walls; walls must rise above the water)")
     if case.fluid.jitter > 0.0:
         fx, fz = _jittered(fx, fz, surf, case.fluid.jitter * dx,
-                           np.concatenate([segments, paddle_seg]), bw_poly, dx)
+                           np.concatenate([segments, paddle_seg]), bw_poly, dx, gap)
 
     facing = -1.0 if getattr(wm, "facing", "+x") == "-x" else 1.0
     walls, pad, rows = layered_boundary(wall_segs, face_and_crest, bw_poly, paddle_seg, facing,
@@ -174,21 +182,32 @@ def _wave_height(case: Case, still: float) -> float:
                              wm.hinge_z if wm.type == "flap" else 0.0, case.gravity)
 
 
-def _jittered(fx, fz, surface, amplitude, cut, bw_poly, dx, seed=20101):
+def start_gap(boundary: str) -> float:
+    """The least distance, in dx, of a fluid particle's start from a boundary line (module
+    docstring): LJ_GAP beside Lennard-Jones walls, else none (any node in front of the line)."""
+    return LJ_GAP if boundary == "lennard_jones" else 0.0
+
+
+def _clear_of(px, pz, cut, gap, dx) -> np.ndarray:
+    """Nodes at least `gap` from every line of `cut`, and never on a line (half a cell out)."""
+    return geo.distance_to_segments(px, pz, cut) >= max(gap, 1e-9 * dx)
+
+
+def _jittered(fx, fz, surface, amplitude, cut, bw_poly, dx, gap, seed=20101):
     """Each node moved by a uniform offset of up to `amplitude` in x and z, where the moved
-    particle still keeps GAP dx from every boundary line, stays out of the breakwater and
+    particle still keeps `gap` from every boundary line, stays out of the breakwater and
     below its free surface less half a spacing; elsewhere it stays on its node."""
     rng = np.random.default_rng(seed)
     jx = fx + rng.uniform(-amplitude, amplitude, fx.size)
     jz = fz + rng.uniform(-amplitude, amplitude, fz.size)
-    ok = geo.distance_to_segments(jx, jz, cut) >= GAP * dx
+    ok = _clear_of(jx, jz, cut, gap, dx)
     ok &= jz <= surface - 0.5 * dx + 1e-9 * dx
     if bw_poly is not None:
         ok &= ~geo.inside_polygon(jx, jz, bw_poly)
     return np.where(ok, jx, fx), np.where(ok, jz, fz)
 
 
-def _wet_lattice(case, segments, paddle_seg, bw_poly, dx, still, lows):
+def _wet_lattice(case, segments, paddle_seg, bw_poly, dx, still, lows, gap):
     """Flood-fill the lattice from its outer ring; what the fill cannot reach is the interior."""
     xmin, xmax, zmin = lows
     x0 = case.geometry.wavemaker.x if case.geometry.wavemaker is not None else xmin
@@ -225,7 +244,7 @@ def _wet_lattice(case, segments, paddle_seg, bw_poly, dx, still, lows):
                 queue.append((i + di, j + dj))
     px, pz = gx.ravel(), gz.ravel()
     wet = ~outside.ravel()
-    wet &= geo.distance_to_segments(px, pz, cut) >= GAP * dx
+    wet &= _clear_of(px, pz, cut, gap, dx)
     if case.geometry.wavemaker is not None:
         wm = case.geometry.wavemaker
         wet &= (px > wm.x) if wm.facing != "-x" else (px < wm.x)
