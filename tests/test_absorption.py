@@ -15,6 +15,7 @@ from csph_cli.analysis.wave_separation import (
     window_starts,
 )
 from csph_cli.case import CaseError, case_from_dict
+from csph_cli.model import paddle_state as ps
 from csph_cli.model import params as pm
 from csph_cli.model.damping import damp_velocity
 from csph_cli.model.state import FLUID, KIND, U, W, X, new_state
@@ -297,8 +298,9 @@ def test_the_domain_box_holds_the_paddle_at_its_furthest_excursion(kind):
     assert limit > 0.0 and prm[pm.XMIN] < scene.box[0]
     # the prescribed motion at its furthest back, the correction at its limit the same way
     t = case.geometry.wavemaker.ramp + 0.75 * PERIOD
-    prm[pm.PAD_CX], prm[pm.PAD_CU], prm[pm.PAD_CT] = -limit, 0.0, t
-    move_paddle(S, model.n, prm, t)
+    pst = model.paddle_state
+    pst[ps.CORRECTION_X], pst[ps.CORRECTION_U], pst[ps.CORRECTION_T] = -limit, 0.0, t
+    move_paddle(S, model.n, prm, pst, t)
     pad = np.flatnonzero(S[KIND] == PADDLE)
     face = pad[S[XR, pad] >= S[XR, pad].max() - 1e-9]  # the row the water meets
     reach = 0.5 * model.paddle.stroke + limit

@@ -27,6 +27,7 @@ from csph_cli.model.eos import (
 from csph_cli.model.kernel import grad_factor_of_r, sigma_2d, w_of_r
 from csph_cli.model.model import Model
 from csph_cli.model.paddle import move_paddle
+from csph_cli.model.paddle_state import new_paddle_state
 from csph_cli.model.rates import compute_rates
 from csph_cli.model.shepard import shepard_filter
 from csph_cli.run.assemble import build_model, physics_of
@@ -420,7 +421,7 @@ def paddle_state(kind):
 
 def moved(S, prm, t):
     S = S.copy()
-    move_paddle(S, S.shape[1], prm, t)
+    move_paddle(S, S.shape[1], prm, new_paddle_state(), t)
     return S
 
 

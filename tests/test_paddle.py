@@ -70,13 +70,13 @@ def test_the_paddle_line_follows_the_motion(kind):
     dx = case.fluid.spacing
     # the paddle's first row lies half a spacing behind its face (the rest line x = 0): the
     # line drawn that far behind the face runs through it as the paddle moves
-    line = PaddleLine(model.prm, case.geometry.wavemaker.top_z, 0.5 * dx)
-    face = PaddleLine(model.prm, case.geometry.wavemaker.top_z)
+    line = PaddleLine(model.prm, model.paddle_state, case.geometry.wavemaker.top_z, 0.5 * dx)
+    face = PaddleLine(model.prm, model.paddle_state, case.geometry.wavemaker.top_z)
     S = model.S
     on = np.flatnonzero((S[KIND] == PADDLE) & np.isclose(S[XR], -0.5 * dx))  # the first row
     assert on.size > 10
     for t in (0.3, 0.9, 2.7):  # ramping up, leaning back, full stroke
-        move_paddle(S, S.shape[1], model.prm, t)
+        move_paddle(S, S.shape[1], model.prm, model.paddle_state, t)
         x, z = S[X, on], S[Z, on]
         # the top and bottom particles sit at the line's ends (the hinge's row in the flap's
         # frame): a point moved off them sideways may leave the line's height

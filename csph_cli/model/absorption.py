@@ -32,24 +32,26 @@ import math
 
 from .jit import serial
 from .paddle import excursion_now, paddle_excursion
+from .paddle_state import (
+    BANDPASS_X1,
+    BANDPASS_X2,
+    CORRECTION_T,
+    CORRECTION_U,
+    CORRECTION_X,
+    RETURN_MEAN,
+    RETURN_MEAN_STARTED,
+)
 from .params import (
     ABS_COS,
     ABS_DELAY,
     ABS_GAIN,
     ABS_LIMIT,
-    ABS_MEAN,
     ABS_OFFSET,
     ABS_Q,
-    ABS_STARTED,
     ABS_SWL,
     ABS_TAU,
-    ABS_X1,
-    ABS_X2,
     ABS_ZLO,
     PAD_AMP,
-    PAD_CT,
-    PAD_CU,
-    PAD_CX,
     PAD_DIR,
     PAD_OMEGA,
     PAD_RAMP,
@@ -61,12 +63,12 @@ from .probes import surface_level
 
 
 @serial
-def surface_before_paddle(S, prm, cstart, t):
+def surface_before_paddle(S, prm, pst, cstart, t):
     """eta_M: the mean surface height (z) at three points 2 h, 2.5 h and 3 h in front of the
     paddle's still-water point at time t, scanned up from ABS_ZLO (mid-depth); NaN if none is
     wet."""
     d = -1.0 if prm[PAD_DIR] < 0.0 else 1.0
-    x_swl = prm[PAD_X] + d * excursion_now(prm, t)[0]
+    x_swl = prm[PAD_X] + d * excursion_now(prm, pst, t)[0]
     h = prm[H]
     total, wet = 0.0, 0
     for j in range(3):
@@ -79,10 +81,10 @@ def surface_before_paddle(S, prm, cstart, t):
 
 
 @serial
-def absorb_step(S, prm, cstart, t, dt):
+def absorb_step(S, prm, pst, cstart, t, dt):
     """One step of the absorber at time t (the end of a step of length dt): measure, filter and
-    set the correction's excursion and velocity (module docstring)."""
-    eta_m = surface_before_paddle(S, prm, cstart, t) - prm[ABS_SWL]
+    set the correction's excursion and velocity in the paddle state pst (module docstring)."""
+    eta_m = surface_before_paddle(S, prm, pst, cstart, t) - prm[ABS_SWL]
     if not math.isfinite(eta_m):
         eta_m = 0.0
     omega, gain, delay = prm[PAD_OMEGA], prm[ABS_GAIN], prm[ABS_DELAY]
@@ -91,26 +93,27 @@ def absorb_step(S, prm, cstart, t, dt):
     # omega tau through its quadrature (u' / omega = -(omega/Q) omega x1 scale)
     bw = omega / prm[ABS_Q]
     scale = -gain / (2.0 * prm[ABS_COS])
-    u_c = scale * bw * prm[ABS_X2]
-    u_quad = -scale * bw * omega * prm[ABS_X1]
+    u_c = scale * bw * pst[BANDPASS_X2]
+    u_quad = -scale * bw * omega * pst[BANDPASS_X1]
     u_own = u_c * math.cos(omega * delay) - u_quad * math.sin(omega * delay)
     came_back = eta_m - (u_target + u_own) / gain
     # the slow mean of D (the gauge's bias at rest, a set-up) is taken out before the filter,
     # starting from the first value, so that a constant bias never offsets the paddle
-    if prm[ABS_STARTED] == 0.0:
-        prm[ABS_MEAN], prm[ABS_STARTED] = came_back, 1.0
-    prm[ABS_MEAN] += dt / prm[ABS_TAU] * (came_back - prm[ABS_MEAN])
-    came_back -= prm[ABS_MEAN]
+    if pst[RETURN_MEAN_STARTED] == 0.0:
+        pst[RETURN_MEAN], pst[RETURN_MEAN_STARTED] = came_back, 1.0
+    pst[RETURN_MEAN] += dt / prm[ABS_TAU] * (came_back - pst[RETURN_MEAN])
+    came_back -= pst[RETURN_MEAN]
     # band-pass y = (omega/Q) x2 with x1' = x2, x2' = D - omega^2 x1 - (omega/Q) x2
     # (semi-implicit Euler; omega dt is of order 1e-3); the correction is X_c = scale bw x1,
     # U_c = scale bw x2 = X_c': one state, no integration constant to drift
-    x2 = prm[ABS_X2] + dt * (came_back - omega * omega * prm[ABS_X1] - bw * prm[ABS_X2])
-    prm[ABS_X1] += dt * x2
-    prm[ABS_X2] = x2
-    cx, cu = scale * bw * prm[ABS_X1], scale * bw * x2
+    x2 = pst[BANDPASS_X2] + dt * (came_back - omega * omega * pst[BANDPASS_X1]
+                                  - bw * pst[BANDPASS_X2])
+    pst[BANDPASS_X1] += dt * x2
+    pst[BANDPASS_X2] = x2
+    cx, cu = scale * bw * pst[BANDPASS_X1], scale * bw * x2
     limit = prm[ABS_LIMIT]
     if cx > limit:
         cx, cu = limit, 0.0
     elif cx < -limit:
         cx, cu = -limit, 0.0
-    prm[PAD_CX], prm[PAD_CU], prm[PAD_CT] = cx, cu, t
+    pst[CORRECTION_X], pst[CORRECTION_U], pst[CORRECTION_T] = cx, cu, t

@@ -68,7 +68,7 @@ def finish_densities(S, n, prm):
 
 
 @serial
-def advance_modern(S, S2, prm, cstart, cell_of, cursor, order, t, t_stop, step, max_steps,
+def advance_modern(S, S2, prm, pst, cstart, cell_of, cursor, order, t, t_stop, step, max_steps,
                    integrator, record, count):
     """Whole steps from t until t_stop or max_steps, as `step.advance` (same return tuple); the
     casualties of `out_of_range: retire` go to record / count (casualties.py)."""
@@ -119,7 +119,7 @@ def advance_modern(S, S2, prm, cstart, cell_of, cursor, order, t, t_stop, step, 
             half_step(S, n, 0.5 * dt)
             boundary_density_half_step(S, n, prm, 0.5 * dt)
         if has_paddle:
-            move_paddle(S, n, prm, t + 0.5 * dt)
+            move_paddle(S, n, prm, pst, t + 0.5 * dt)
         finish_densities(S, n, prm)
         prepare_rates(S, n, prm, cstart)
         compute_rates_modern(S, n, prm, cstart)
@@ -142,9 +142,9 @@ def advance_modern(S, S2, prm, cstart, cell_of, cursor, order, t, t_stop, step, 
         if damping:
             damp_velocity(S, n, prm, dt)
         if absorbing:
-            absorb_step(S, prm, cstart, t, dt)
+            absorb_step(S, prm, pst, cstart, t, dt)
         if has_paddle:
-            move_paddle(S, n, prm, t)
+            move_paddle(S, n, prm, pst, t)
         finish_densities(S, n, prm)
         status, bad, now_retired, dev = retire_out_of_range(S, n, prm, t, record, count)
         retired += now_retired

@@ -5,6 +5,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from . import paddle_state as ps
 from . import params as pm
 from .casualties import casualty_buffer
 from .cells import bin_particles, permute_carried
@@ -13,6 +14,7 @@ from .kernel import sigma_2d, sigma_wendland_2d
 from .loads import boundary_reactions
 from .loop_modern import PEC, PREDICTOR_CORRECTOR, SYMPLECTIC, advance_modern
 from .paddle import move_paddle
+from .paddle_state import new_paddle_state
 from .probes import gauge_buffer, runup_level, sample_points, surface_share
 from .state import (
     FIXED,
@@ -230,12 +232,13 @@ class Model:
         self.paddle_work = 0.0
         self._record, self._count = casualty_buffer()
         self.casualties: list[dict] = []
+        self.paddle_state = new_paddle_state()  # the absorber's correction (paddle_state.py)
         if ph.paper_loop:
             equation_of_state(self.S, n, self.prm)
         else:
             equation_of_state_all(self.S, n, self.prm)
         if paddle is not None:
-            move_paddle(self.S, n, self.prm, 0.0)
+            move_paddle(self.S, n, self.prm, self.paddle_state, 0.0)
         self.sort()
 
     def _set_absorber(self, a: "Absorber", omega: float) -> None:
@@ -277,8 +280,9 @@ class Model:
     @property
     def paddle_correction(self) -> float:
         """The absorption's correction to the paddle's excursion now (m; 0 without it)."""
-        prm = self.prm
-        return float(prm[pm.PAD_CX] + prm[pm.PAD_CU] * (self.t - prm[pm.PAD_CT]))
+        pst = self.paddle_state
+        return float(pst[ps.CORRECTION_X] + pst[ps.CORRECTION_U] * (self.t
+                                                                    - pst[ps.CORRECTION_T]))
 
     @property
     def n(self) -> int:
@@ -295,14 +299,14 @@ class Model:
         """Step until t_stop (landing on it exactly) or max_steps; stops early on trouble."""
         if self.physics.paper_loop:
             t, step, taken, status, bad, retired, dt_small, swapped, work, dev = advance(
-                self.S, self.S2, self.prm, self.cstart, self._cell_of, self._cursor,
-                self._order, self.t, t_stop, self.step, max_steps)
+                self.S, self.S2, self.prm, self.paddle_state, self.cstart, self._cell_of,
+                self._cursor, self._order, self.t, t_stop, self.step, max_steps)
         else:
             self._count[0] = 0
             t, step, taken, status, bad, retired, dt_small, swapped, work, dev = advance_modern(
-                self.S, self.S2, self.prm, self.cstart, self._cell_of, self._cursor,
-                self._order, self.t, t_stop, self.step, max_steps, self._integrator,
-                self._record, self._count)
+                self.S, self.S2, self.prm, self.paddle_state, self.cstart, self._cell_of,
+                self._cursor, self._order, self.t, t_stop, self.step, max_steps,
+                self._integrator, self._record, self._count)
             self._collect_casualties()
         if swapped:  # the state ended in the second buffer: swap the Python references back
             self.S, self.S2 = self.S2, self.S

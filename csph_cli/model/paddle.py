@@ -6,19 +6,18 @@ by theta(t) = asin(X(t) / arm), arm = d - hinge_z, so that its point at the stil
 by exactly X(t); a piston translates by X(t). X > 0 is towards the fluid: +x for a paddle with
 PAD_DIR = +1, -x for one facing -x (fluid at smaller x), whose motion is the mirror image.
 
-With active absorption (absorption.py) a correction X_c(t) = PAD_CX + PAD_CU (t - PAD_CT) is
-added to X(t); it is zero, and the motion exactly the prescribed one, otherwise.
+With active absorption (absorption.py) a correction X_c(t) = CORRECTION_X + CORRECTION_U (t -
+CORRECTION_T), read from the paddle state (paddle_state.py), is added to X(t); it is zero, and
+the motion exactly the prescribed one, otherwise.
 """
 
 import math
 
 from .jit import kernel, parallel, prange
+from .paddle_state import CORRECTION_T, CORRECTION_U, CORRECTION_X
 from .params import (
     PAD_AMP,
     PAD_ARM,
-    PAD_CT,
-    PAD_CU,
-    PAD_CX,
     PAD_DIR,
     PAD_HZ,
     PAD_OMEGA,
@@ -43,12 +42,12 @@ def paddle_excursion(t, amp, omega, t_ramp):
 
 
 @kernel
-def excursion_now(prm, t):
+def excursion_now(prm, pst, t):
     """The paddle's excursion and velocity at the still-water level: the prescribed motion
-    plus the absorption's correction (zero unless absorbing)."""
+    plus the absorption's correction from the paddle state pst (zero unless absorbing)."""
     ex, dex = paddle_excursion(t, prm[PAD_AMP], prm[PAD_OMEGA], prm[PAD_RAMP])
-    cu = prm[PAD_CU]
-    return ex + prm[PAD_CX] + cu * (t - prm[PAD_CT]), dex + cu
+    cu = pst[CORRECTION_U]
+    return ex + pst[CORRECTION_X] + cu * (t - pst[CORRECTION_T]), dex + cu
 
 
 @kernel
@@ -60,11 +59,12 @@ def flap_angle(ex, dex, arm):
 
 
 @parallel
-def move_paddle(S, n, prm, t):
-    """Place the paddle particles at time t and give them the paddle's velocity."""
+def move_paddle(S, n, prm, pst, t):
+    """Place the paddle particles at time t and give them the paddle's velocity (pst: the
+    paddle state)."""
     kind = int(prm[PAD_TYPE])
     d = -1.0 if prm[PAD_DIR] < 0.0 else 1.0  # an unset direction (0) is the usual +x
-    ex, dex = excursion_now(prm, t)
+    ex, dex = excursion_now(prm, pst, t)
     if kind == PADDLE_FLAP:
         theta, dtheta = flap_angle(ex, dex, prm[PAD_ARM])
         ct, st = math.cos(theta), d * math.sin(theta)

@@ -1,7 +1,9 @@
 """Scalar parameters of a run, packed into one float64 array that every kernel takes.
 
 Names are the integer indices below; `pack` builds the array from keyword values so that the
-numba code never sees a Python object.
+numba code never sees a Python object. They are constants of the run (the relaxed start sets
+the damping zone's for its own span); what changes from step to step, the active absorber's
+correction and filter, is the paddle's state, an array of its own (paddle_state.py).
 """
 
 import numpy as np
@@ -11,10 +13,9 @@ import numpy as np
  PAD_TYPE, PAD_X, PAD_HZ, PAD_ARM, PAD_AMP, PAD_OMEGA, PAD_RAMP, CELL_REACH, DELTA,
  PAD_DIR, KERNEL, SIGMA_K, DIFFUSION, VISCOSITY, NU, BOUNDARY, SHIFT_A, SHIFT_FS, RHO_LO,
  RHO_HI, OUT_OF_RANGE, WALL_VISC,
- PAD_CX, PAD_CU, PAD_CT, ABS_GAIN, ABS_OFFSET, ABS_DELAY, ABS_COS, ABS_Q, ABS_TAU, ABS_X1,
- ABS_X2, ABS_LIMIT, ABS_SWL, ABS_ZLO, ABS_MEAN, ABS_STARTED, DAMP_A, DAMP_B,
- DAMP_RATE, SHEPARD_HYDRO, MDBC_PADDLE, GUARD_R0) = range(71)
-NPARAMS = 71
+ ABS_GAIN, ABS_OFFSET, ABS_DELAY, ABS_COS, ABS_Q, ABS_TAU, ABS_LIMIT, ABS_SWL, ABS_ZLO,
+ DAMP_A, DAMP_B, DAMP_RATE, SHEPARD_HYDRO, MDBC_PADDLE, GUARD_R0) = range(64)
+NPARAMS = 64
 
 PADDLE_NONE, PADDLE_FLAP, PADDLE_PISTON = 0, 1, 2
 # codes of the modern scheme's options (model/rates_modern.py, loop_modern.py); the paper's

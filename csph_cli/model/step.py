@@ -141,7 +141,7 @@ def retire_and_watch(S, n, prm):
 
 
 @serial
-def advance(S, S2, prm, cstart, cell_of, cursor, order, t, t_stop, step, max_steps):
+def advance(S, S2, prm, pst, cstart, cell_of, cursor, order, t, t_stop, step, max_steps):
     """Run whole predictor-corrector steps from t until t_stop or max_steps, in compiled code.
 
     The last step is shortened to land exactly on t_stop (so outputs are evenly sampled).
@@ -179,7 +179,7 @@ def advance(S, S2, prm, cstart, cell_of, cursor, order, t, t_stop, step, max_ste
         save_start(S, n)
         half_step(S, n, 0.5 * dt)
         if has_paddle:
-            move_paddle(S, n, prm, t + 0.5 * dt)
+            move_paddle(S, n, prm, pst, t + 0.5 * dt)
         equation_of_state(S, n, prm)
         compute_rates(S, n, prm, cstart)
         if has_paddle:  # midpoint rule, like the step itself
@@ -192,9 +192,9 @@ def advance(S, S2, prm, cstart, cell_of, cursor, order, t, t_stop, step, max_ste
         if damping:
             damp_velocity(S, n, prm, dt)
         if absorbing:
-            absorb_step(S, prm, cstart, t, dt)
+            absorb_step(S, prm, pst, cstart, t, dt)
         if has_paddle:
-            move_paddle(S, n, prm, t)
+            move_paddle(S, n, prm, pst, t)
         equation_of_state(S, n, prm)
         status, bad, now_retired, dev = retire_and_watch(S, n, prm)
         retired += now_retired

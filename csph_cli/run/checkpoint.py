@@ -4,7 +4,6 @@ import json
 
 import numpy as np
 
-from ..model import params as pm
 from ..model.model import Model
 from ..output.atomic import atomic_path
 from .simulation import Callback, Schedule
@@ -35,7 +34,7 @@ def save_checkpoint(path, model: Model, callbacks: list) -> None:
             "n_retired": model.n_retired,
             "dt_smallest": model.dt_smallest, "paddle_work": model.paddle_work,
             "n_casualties": model.n_casualties, "casualties": model.casualties,
-            "absorber": [float(model.prm[i]) for i in ABSORBER_STATE],
+            "absorber": [float(v) for v in model.paddle_state],
             "callbacks": [cb.state() for cb in callbacks]}
     with atomic_path(path, path.with_name(path.name + ".tmp.npz")) as tmp:
         np.savez(tmp, S=model.S, meta=np.array(json.dumps(meta)))
@@ -43,11 +42,6 @@ def save_checkpoint(path, model: Model, callbacks: list) -> None:
 
 class CheckpointMismatch(ValueError):
     """A checkpoint that belongs to another case or spacing."""
-
-
-# what the active absorber carries from step to step (model/absorption.py)
-ABSORBER_STATE = (pm.PAD_CX, pm.PAD_CU, pm.PAD_CT, pm.ABS_X1, pm.ABS_X2, pm.ABS_MEAN,
-                  pm.ABS_STARTED)
 
 
 def load_checkpoint(path, model: Model, callbacks: list) -> None:
@@ -66,7 +60,6 @@ def load_checkpoint(path, model: Model, callbacks: list) -> None:
     model.paddle_work = meta["paddle_work"]
     model.n_casualties = meta["n_casualties"]
     model.casualties = list(meta["casualties"])
-    for i, value in zip(ABSORBER_STATE, meta["absorber"], strict=True):
-        model.prm[i] = value
+    model.paddle_state[:] = meta["absorber"]  # the paddle state (model/paddle_state.py)
     for cb, state in zip(callbacks, meta["callbacks"], strict=True):
         cb.restore(state)

@@ -20,13 +20,14 @@ class PaddleLine:
 
     arc_points = 17  # odd: the rest line is a corner of the flap's swept fan
 
-    def __init__(self, prm, top_z: float, back: float = 0.0):
-        """back: how far behind the face `behind` draws its line (the first boundary row)."""
+    def __init__(self, prm, paddle_state, top_z: float, back: float = 0.0):
+        """back: how far behind the face `behind` draws its line (the first boundary row);
+        paddle_state: the model's, live (the absorption's correction is read from it)."""
         self.back = back
         self.flap = int(prm[pm.PAD_TYPE]) == pm.PADDLE_FLAP
         self.x0, self.low, self.top = prm[pm.PAD_X], prm[pm.PAD_HZ], top_z
         self.facing = -1.0 if prm[pm.PAD_DIR] < 0 else 1.0
-        self.prm = prm  # live: the absorption's correction is read from it
+        self.prm, self.paddle_state = prm, paddle_state
         # the reach of the motion: its amplitude plus the largest absorption correction
         self.amp, self.arm = prm[pm.PAD_AMP] + prm[pm.ABS_LIMIT], prm[pm.PAD_ARM]
 
@@ -53,7 +54,7 @@ class PaddleLine:
         """Whether each point lies further behind the face than `back` (on the far side from
         the fluid), within the paddle's height: in the paddle's own frame, turned back by the
         flap's angle about its hinge."""
-        ex = excursion_now(self.prm, t)[0]
+        ex = excursion_now(self.prm, self.paddle_state, t)[0]
         if self.flap:
             theta, _ = flap_angle(ex, 0.0, self.arm)
             ct, st = math.cos(theta), self.facing * math.sin(theta)
@@ -108,7 +109,7 @@ class StabilityWatch(Callback):
         if model.prm[pm.PAD_TYPE] != pm.PADDLE_NONE:
             if paddle_top is None:  # the rest height of the paddle's top row
                 paddle_top = float(model.S[ZR, model.S[KIND] == PADDLE].max())
-            self.paddle = PaddleLine(model.prm, paddle_top, paddle_back)
+            self.paddle = PaddleLine(model.prm, model.paddle_state, paddle_top, paddle_back)
             segments = outside_convex(np.asarray(segments, dtype=np.float64),
                                       self.paddle.swept())
         self.segments = segments
