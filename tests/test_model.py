@@ -285,7 +285,7 @@ def test_rates_parameters_follow_the_paper():
     h = prm[pm.H]
     assert h == pytest.approx(1.3 * 0.04, rel=1e-15)
     assert prm[pm.SIGMA] == pytest.approx(ref_sigma(h), rel=1e-15)
-    assert prm[pm.ETA2] == pytest.approx((0.1 * h) ** 2, rel=1e-14)
+    assert prm[pm.R2_SOFTENING] == pytest.approx((0.1 * h) ** 2, rel=1e-14)
     assert prm[pm.LJ_R0] == 0.04 and prm[pm.LJ_N1] == 12 and prm[pm.LJ_N2] == 4
     assert prm[pm.LJ_D] == pytest.approx(G * 0.5, rel=1e-15)  # D = g (d + H), H = 0
     assert prm[pm.C_REF] == pytest.approx(12 * math.sqrt(G * 0.5), rel=1e-15)
@@ -307,7 +307,7 @@ def test_rates_match_brute_force():
     assert np.sum(kind == st.PADDLE) == 6 and np.sum(kind == st.RETIRED) == 3
     compute_rates(S, m.n, prm, m.cstart)
     ref = reference_rates(S, prm)
-    rows = {"drho": st.DRHO, "ax": st.AX, "az": st.AZ, "vx": st.VX, "vz": st.VZ, "dtb": st.DTB}
+    rows = {"drho": st.DRHO, "ax": st.AX, "az": st.AZ, "vx": st.VX, "vz": st.VZ, "dtb": st.DT_BOUND}
     for key, row in rows.items():
         want, got = ref[key][fl], S[row, fl]
         scale = np.max(np.abs(want))
@@ -335,7 +335,7 @@ def test_rates_still_water_lattice_feels_gravity_balance():
     # bound at rest is h / c, the force bound being larger here
     c = S[st.C, fl]
     h = m.prm[pm.H]
-    assert np.all(S[st.DTB, fl] <= h / c * (1 + 1e-14))
+    assert np.all(S[st.DT_BOUND, fl] <= h / c * (1 + 1e-14))
 
 
 # --------------------------------------------------------------------------- 4. threads
@@ -355,7 +355,7 @@ def test_parallel_equals_serial():
     finally:
         numba.set_num_threads(old)
     fl = S1[st.KIND] == st.FLUID
-    for row in (st.DRHO, st.AX, st.AZ, st.VX, st.VZ, st.DTB):
+    for row in (st.DRHO, st.AX, st.AZ, st.VX, st.VZ, st.DT_BOUND):
         assert np.array_equal(S1[row, fl], S2[row, fl])
 
 

@@ -86,7 +86,7 @@ def reference(S, prm):
     """O(N^2) modern rates written from the formulas in the docstrings' papers."""
     h, sig = prm[pm.H], prm[pm.SIGMA_K]
     wend = int(prm[pm.KERNEL]) == pm.KERNEL_WENDLAND
-    eta2 = prm[pm.ETA2]
+    eta2 = prm[pm.R2_SOFTENING]
     alpha, c0, rho0 = prm[pm.ALPHA], prm[pm.C_REF], prm[pm.RHO_REF]
     b, gamma = prm[pm.B_TAIT], prm[pm.GAMMA]
     delta = prm[pm.DELTA]

@@ -17,7 +17,6 @@ from .params import (
     BOUNDARY_MDBC,
     C_REF,
     CELL_REACH,
-    ETA2,
     GUARD_R0,
     KERNEL,
     LJ_D,
@@ -26,6 +25,7 @@ from .params import (
     LJ_R0,
     MDBC_PADDLE,
     NU,
+    R2_SOFTENING,
     SIGMA_K,
     VISCOSITY,
     VISCOSITY_LAMINAR,
@@ -45,7 +45,7 @@ def boundary_reactions(S, n, prm, cstart, wanted, out):
     walls: eq. (4) with the wall viscosity, and the contact guard at mDBC particles), then its
     position and velocity. Writes only the columns of its own ids: no races."""
     h, sigma, code = prm[H], prm[SIGMA_K], int(prm[KERNEL])
-    eta2, alpha, beta = prm[ETA2], prm[ALPHA], prm[BETA]
+    eta2, alpha, beta = prm[R2_SOFTENING], prm[ALPHA], prm[BETA]
     lj_d, r0, n1, n2 = prm[LJ_D], prm[LJ_R0], prm[LJ_N1], prm[LJ_N2]
     boundary = int(prm[BOUNDARY])
     lj = boundary == BOUNDARY_LJ

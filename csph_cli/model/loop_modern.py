@@ -34,7 +34,7 @@ from .params import (
 from .rates_modern import compute_rates_modern
 from .shepard import shepard_filter, shepard_filter_hydrostatic
 from .shifting import apply_shifting
-from .state import N_CARRIED, PWR
+from .state import N_CARRIED, PADDLE_POWER
 from .step import DT_COLLAPSE, OK, final_step, half_step, paddle_power, save_start, time_step
 from .symplectic import (
     boundary_density_final,
@@ -46,7 +46,7 @@ from .symplectic import (
 
 PREDICTOR_CORRECTOR, SYMPLECTIC, PEC = 0, 1, 2
 # rows the one-evaluation scheme keeps from step to step: the carried ones and its last rates
-ROWS_PEC = PWR + 1  # through the rates, the dt bound and the paddle power
+ROWS_PEC = PADDLE_POWER + 1  # through the rates, the dt bound and the paddle power
 
 
 @serial

@@ -199,7 +199,8 @@ class Model:
         ncz = max(1, math.ceil((zmax - zmin) / cell))
         self.prm = pm.pack(
             h=ph.h, sigma=sigma_2d(ph.h), rho_ref=ph.rho_ref, b_tait=ph.b_tait, gamma=ph.gamma,
-            c_ref=ph.c_ref, alpha=ph.alpha, beta=ph.beta, eta2=0.01 * ph.h ** 2, xsph=ph.xsph,
+            c_ref=ph.c_ref, alpha=ph.alpha, beta=ph.beta, r2_softening=0.01 * ph.h ** 2,
+            xsph=ph.xsph,
             lj_d=ph.lj_d, lj_r0=ph.spacing, lj_n1=ph.lj_n1, lj_n2=ph.lj_n2, gx=0.0,
             gz=-ph.gravity, cfl=ph.cfl, cell=cell, xmin=xmin, zmin=zmin, ncx=ncx, ncz=ncz,
             xmax=xmax, zmax=zmax, rho_tol=ph.rho_tol, dt_min=1e-3 * ph.dt_acoustic,
@@ -248,7 +249,8 @@ class Model:
         prm[pm.ABS_DELAY] = offset * a.wavenumber / omega
         prm[pm.ABS_COS] = math.cos(a.wavenumber * offset)
         prm[pm.ABS_Q], prm[pm.ABS_TAU] = a.quality, a.mean_periods * 2.0 * math.pi / omega
-        prm[pm.ABS_LIMIT], prm[pm.ABS_SWL], prm[pm.ABS_ZLO] = a.limit, a.still_level, a.scan_from
+        prm[pm.ABS_LIMIT], prm[pm.ABS_SWL] = a.limit, a.still_level
+        prm[pm.ABS_SCAN_FROM] = a.scan_from
 
     def settle(self, duration: float, rate: float, chunk_steps: int = 2000) -> AdvanceResult:
         """A relaxed start: run `duration` seconds with the paddle at rest and every fluid
@@ -406,7 +408,7 @@ def _option_params(ph: Physics) -> dict:
         "nu": ph.nu,
         "boundary": {"lennard_jones": pm.BOUNDARY_LJ, "dynamic": pm.BOUNDARY_DYNAMIC,
                      "mdbc": pm.BOUNDARY_MDBC}[ph.boundary],
-        "shift_a": ph.shifting, "shift_fs": ph.shifting_surface,
+        "shift_a": ph.shifting, "shift_surface": ph.shifting_surface,
         "rho_lo": ph.density_range[0] * ph.rho_ref, "rho_hi": ph.density_range[1] * ph.rho_ref,
         "wall_visc": ph.wall_viscosity,
         "shepard_hydro": 1.0 if ph.shepard_hydrostatic else 0.0,

@@ -11,13 +11,13 @@ from .params import (
     C_REF,
     CELL_REACH,
     DELTA,
-    ETA2,
     GX,
     GZ,
     LJ_D,
     LJ_N1,
     LJ_N2,
     LJ_R0,
+    R2_SOFTENING,
     SIGMA,
     XSPH,
     H,
@@ -26,12 +26,12 @@ from .state import (
     AX,
     AZ,
     DRHO,
-    DTB,
+    DT_BOUND,
     FLUID,
     KIND,
     MASS,
     PADDLE,
-    PWR,
+    PADDLE_POWER,
     RETIRED,
     RHO,
     VX,
@@ -58,13 +58,13 @@ from .terms import (
 def compute_rates(S, n, prm, cstart):
     """Rates D (3), F (4) with (5)-(7), (10) and gravity, U (11) of every fluid particle.
 
-    Writes rows DRHO, AX, AZ, VX, VZ, DTB, the particle's bound on dt before the CFL factor:
-    min(sqrt(h / |F_a|), h / (c_a + max_b |h u_ab . r_ab / (r_ab^2 + eta^2)|)), and PWR, the
-    power the paddle's wall force puts into the particle (for the energy budget).
+    Writes rows DRHO, AX, AZ, VX, VZ, DT_BOUND, the particle's bound on dt before the CFL
+    factor: min(sqrt(h / |F_a|), h / (c_a + max_b |h u_ab . r_ab / (r_ab^2 + eta^2)|)), and
+    PADDLE_POWER, the power the paddle's wall force puts into the particle (for the energy budget).
     With prm[DELTA] > 0 the density diffusion term (Molteni & Colagrossi 2009) is added to D.
     A gather: each particle writes only its own rows, so the parallel loop has no races.
     """
-    h, sigma, eta2 = prm[H], prm[SIGMA], prm[ETA2]
+    h, sigma, eta2 = prm[H], prm[SIGMA], prm[R2_SOFTENING]
     alpha, beta, eps = prm[ALPHA], prm[BETA], prm[XSPH]
     lj_d, r0, n1, n2 = prm[LJ_D], prm[LJ_R0], prm[LJ_N1], prm[LJ_N2]
     gx, gz = prm[GX], prm[GZ]
@@ -124,11 +124,11 @@ def compute_rates(S, n, prm, cstart):
         ax += gx
         az += gz
         S[DRHO, a] = drho
-        S[PWR, a] = S[MASS, a] * power
+        S[PADDLE_POWER, a] = S[MASS, a] * power
         S[AX, a] = ax
         S[AZ, a] = az
         S[VX, a] = ua + eps * vx
         S[VZ, a] = wa + eps * vz
         fmag = math.sqrt(ax * ax + az * az)
         dt_force = math.sqrt(h / fmag) if fmag > 0.0 else math.inf
-        S[DTB, a] = min(dt_force, h / (c_a + vsig))
+        S[DT_BOUND, a] = min(dt_force, h / (c_a + vsig))

@@ -33,7 +33,6 @@ from .params import (
     DIFFUSION,
     DIFFUSION_ANTUONO,
     DIFFUSION_FOURTAKAS,
-    ETA2,
     GAMMA,
     GUARD_R0,
     GX,
@@ -45,6 +44,7 @@ from .params import (
     LJ_R0,
     MDBC_PADDLE,
     NU,
+    R2_SOFTENING,
     RHO_REF,
     SHIFT_A,
     SIGMA_K,
@@ -61,7 +61,7 @@ from .state import (
     CGZ,
     DIVR,
     DRHO,
-    DTB,
+    DT_BOUND,
     FLUID,
     GRX,
     GRZ,
@@ -70,8 +70,8 @@ from .state import (
     NX,
     NZ,
     PADDLE,
+    PADDLE_POWER,
     PR2,
-    PWR,
     RETIRED,
     RHO,
     VOL,
@@ -93,11 +93,11 @@ from .viscosity import artificial_viscosity_pair, laminar_viscosity, momentum_pa
 
 @parallel
 def compute_rates_modern(S, n, prm, cstart):
-    """Rates DRHO, AX, AZ, VX, VZ, the dt bound DTB and the paddle's power PWR of every fluid
-    particle, the continuity rate of dynamic boundary particles, and with shifting the
+    """Rates DRHO, AX, AZ, VX, VZ, the dt bound DT_BOUND and the paddle's power PADDLE_POWER of
+    every fluid particle, the continuity rate of dynamic boundary particles, and with shifting the
     concentration gradient CGX, CGZ and divergence of position DIVR. A gather: no races."""
     h, sigma, code = prm[H], prm[SIGMA_K], int(prm[KERNEL])
-    eta2, alpha, beta, eps = prm[ETA2], prm[ALPHA], prm[BETA], prm[XSPH]
+    eta2, alpha, beta, eps = prm[R2_SOFTENING], prm[ALPHA], prm[BETA], prm[XSPH]
     lj_d, r0, n1, n2 = prm[LJ_D], prm[LJ_R0], prm[LJ_N1], prm[LJ_N2]
     gx, gz = prm[GX], prm[GZ]
     boundary, diffusion = int(prm[BOUNDARY]), int(prm[DIFFUSION])
@@ -235,7 +235,7 @@ def compute_rates_modern(S, n, prm, cstart):
         ax += gx
         az += gz
         S[DRHO, a] = drho
-        S[PWR, a] = S[MASS, a] * power
+        S[PADDLE_POWER, a] = S[MASS, a] * power
         S[AX, a] = ax
         S[AZ, a] = az
         S[VX, a] = ua + eps * vx
@@ -245,4 +245,4 @@ def compute_rates_modern(S, n, prm, cstart):
         S[DIVR, a] = divr
         fmag = math.sqrt(ax * ax + az * az)
         dt_force = math.sqrt(h / fmag) if fmag > 0.0 else math.inf
-        S[DTB, a] = min(dt_force, h / (c_a + vsig))
+        S[DT_BOUND, a] = min(dt_force, h / (c_a + vsig))

@@ -6,7 +6,7 @@ of the shift is kept, so no particle is pushed out of the water. Not in the pape
 import math
 
 from .jit import parallel, prange
-from .params import SHIFT_A, SHIFT_FS, H
+from .params import SHIFT_A, SHIFT_SURFACE, H
 from .state import CGX, CGZ, DIVR, FLUID, KIND, U, W, X, Z
 
 
@@ -14,9 +14,9 @@ from .state import CGX, CGZ, DIVR, FLUID, KIND, U, W, X, Z
 def apply_shifting(S, n, prm, dt):
     """dr = -A h |u| dt grad C from rows CGX, CGZ (grad C_a = sum_b V_b grad_a W_ab) and DIVR
     (div r_a = -sum_b V_b r_ab . grad_a W_ab, about 2 inside a 2D fluid). Where div r is below
-    the threshold SHIFT_FS (1.5 in 2D) the particle is at the surface and the component along
+    the threshold SHIFT_SURFACE (1.5 in 2D) the particle is at the surface and the component along
     n = -grad C / |grad C| is removed."""
-    coef, fs, h = prm[SHIFT_A], prm[SHIFT_FS], prm[H]
+    coef, fs, h = prm[SHIFT_A], prm[SHIFT_SURFACE], prm[H]
     for i in prange(n):
         if S[KIND, i] != FLUID:
             continue

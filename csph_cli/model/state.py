@@ -28,7 +28,7 @@ N_CARRIED = 19
 # puts into the particle; the renormalised density gradient (Antuono's diffusion), the
 # concentration gradient and the divergence of position (shifting, free-surface detection)
 X0, Z0, U0, W0, RHO0 = range(19, 24)
-DRHO, AX, AZ, VX, VZ, DTB, PWR = range(24, 31)
+DRHO, AX, AZ, VX, VZ, DT_BOUND, PADDLE_POWER = range(24, 31)
 GRX, GRZ, CGX, CGZ, DIVR = range(31, 36)
 NFIELDS = 36
 

@@ -29,11 +29,11 @@ from .state import (
     AX,
     AZ,
     DRHO,
-    DTB,
+    DT_BOUND,
     FLUID,
     KIND,
     N_CARRIED_PAPER,
-    PWR,
+    PADDLE_POWER,
     RETIRED,
     RHO,
     RHO0,
@@ -93,18 +93,18 @@ def time_step(S, n, prm):
     """The CFL and force conditions: dt = CFL * min over fluid of the per-particle bound."""
     dt = math.inf
     for i in range(n):
-        if S[KIND, i] == FLUID and S[DTB, i] < dt:
-            dt = S[DTB, i]
+        if S[KIND, i] == FLUID and S[DT_BOUND, i] < dt:
+            dt = S[DT_BOUND, i]
     return prm[CFL] * dt
 
 
 @serial
 def paddle_power(S, n):
-    """Power the paddle puts into the fluid now: sum of the PWR row over the fluid."""
+    """Power the paddle puts into the fluid now: sum of the PADDLE_POWER row over the fluid."""
     total = 0.0
     for i in range(n):
         if S[KIND, i] == FLUID:
-            total += S[PWR, i]
+            total += S[PADDLE_POWER, i]
     return total
 
 
