@@ -256,6 +256,43 @@ def test_flume_fluid_fills_up_to_the_face(slope, scheme, gap):
         assert np.sum(x > TOE) > 50
 
 
+def wendland_w(r, h):
+    """Wendland C2 in 2D (the modern preset's kernel), written here afresh."""
+    q = np.asarray(r) / h
+    return np.where(q < 2.0, 7.0 / (4.0 * math.pi * h * h) * (1 - q / 2) ** 4 * (2 * q + 1), 0.0)
+
+
+@pytest.mark.parametrize("gap, lo, hi", [(None, 0.985, 1.015), (0.4, 0.80, 0.95)])
+def test_a_sloped_face_s_water_fills_the_kernel(gap, lo, hi, monkeypatch):
+    """Beside layered walls (the modern preset's mDBC) the fluid and wall particles together
+    fill the kernel of every fluid particle near a 2:1 face, sum_b dx^2 W_ab within 1.5 % of
+    1: the water reaches the face. The Lennard-Jones walls' 0.4 dx gap, laid beside them,
+    leaves a sliver of water out along the face and sums of 0.85-0.92, under which still water
+    fell into the face at nearly g and circulated for tens of seconds
+    (docs/notes/2026-12-21-walls.md)."""
+    import csph_cli.scene.layout as layout
+
+    if gap is not None:
+        monkeypatch.setattr(layout, "start_gap", lambda boundary: gap)
+    dx = 0.02
+    s = build_scene(flume_case("2:1", dx, scheme="modern"))
+    h = 2.0 * dx  # the preset's kernel
+    bx, bz = s.fixed[:, 0], s.fixed[:, 1]
+    beta = math.atan(0.5)
+    n = (-math.sin(beta), math.cos(beta))  # the face's normal into the water
+    fx, fz = s.fluid_x, s.fluid_z
+    off = (fx - TOE) * n[0] + fz * n[1]  # distance in front of the face
+    # near the face, away from the toe, the bed and the surface
+    near = (off < 2.0 * dx) & (fz > 3 * h) & (fz < DEPTH - 3 * h) & (fx > TOE)
+    assert near.sum() > 5
+    sums = []
+    for i in np.flatnonzero(near):
+        r_f = np.hypot(fx - fx[i], fz - fz[i])
+        r_b = np.hypot(bx - fx[i], bz - fz[i])
+        sums.append(dx * dx * (wendland_w(r_f, h).sum() + wendland_w(r_b, h).sum()))
+    assert lo < min(sums) and max(sums) < hi
+
+
 @pytest.mark.parametrize("slope", SLOPES)
 def test_flume_boundary_particles(slope):
     dx = 0.02
