@@ -146,6 +146,11 @@ def test_propagation_end_to_end_coarse_and_short(tmp_path):
         assert set(saved["metrics"][key]) >= {"value", "reference", "error", "error_percent"}
     assert math.isfinite(data["metrics"]["H_at_1m"]["value"])
     assert data["run"]["status"] == "ok"
+    # the numbers, not only their keys: at dx 0.08 (H = 1.1 dx) the wave at 1 m is within 15 %
+    # of the target (measured +5.0 %), its phase speed within 5 % of linear theory (-2.6 %)
+    m = data["metrics"]
+    assert abs(m["H_at_1m_over_target"]["value"] - 1.0) < 0.15
+    assert abs(m["phase_speed"]["error_percent"]) < 5.0
     for name in ["report.md", *saved["figures"]]:
         assert (out / name).exists()
     assert "Windows" in (out / "report.md").read_text()
@@ -172,6 +177,12 @@ def test_dambreak_end_to_end_coarse_and_short(tmp_path):
     assert "face 40.0 mm" in saved["metrics"]["lobovsky_S1_peak_vs_spread"]["note"]
     assert math.isfinite(data["metrics"]["front_rms"]["value"])
     assert saved["metrics"]["buchner_P1_peak"]["reference"] == pytest.approx(0.68698)
+    # the numbers: over its first 0.5 s the coarse surge front follows Martin & Moyce within
+    # 0.1 of the column's width (RMS, measured 0.054), and the water reaches Lobovsky's
+    # sensor 1 within 10 % of the experiment's time (+2.7 %)
+    m = data["metrics"]
+    assert m["front_rms"]["value"] < 0.1
+    assert abs(m["lobovsky_S1_point_arrival_time"]["error_percent"]) < 10.0
     for name in ["report.md", *saved["figures"]]:
         assert (out / name).exists()
 
