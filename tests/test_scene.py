@@ -501,6 +501,31 @@ def test_jitter_moves_particles_off_the_lattice_within_bounds():
         >= LJ_GAP * dx - 1e-12
 
 
+def test_jitter_beside_layered_walls_keeps_the_water_in_front_of_every_line():
+    """Beside the preset's walls the lattice reaches the lines (no start gap), so a jittered
+    node near a sloped wall must not land behind it: every particle stays above a beach drawn
+    as a wall line (no breakwater's solid to test against), and most still move."""
+    # the beach's foot off the lattice's columns, so that nodes stand close above its line
+    # (without the crossing test 6 of them land below it)
+    x0 = 2.011
+    dx, beach = 0.02, [[-0.1, 0.0], [x0, 0.0], [x0 + 1.0, 0.5]]
+
+    def beach_case(jitter):
+        return case_from_dict({
+            "name": "beach", "fluid": {"spacing": dx, "depth": 0.3, "jitter": jitter},
+            "geometry": {"walls": [beach], "wavemaker": {"type": "flap", "x": 0.0,
+                                                         "top_z": 0.6, "period": 1.5,
+                                                         "height": 0.03}},
+            "time": {"end": 1.0}, "sph": {"scheme": "modern"}})
+
+    s = build_scene(beach_case(0.25))
+    x, z = s.fluid_x, s.fluid_z
+    assert np.all(z > 0.0) and np.all(x > 0.0)
+    assert np.all(z > (x - x0) / 2.0)  # above the beach's line
+    base = build_scene(beach_case(0.0))
+    assert np.mean(np.hypot(x - base.fluid_x, z - base.fluid_z) > 0) > 0.8
+
+
 def test_jitter_beyond_a_quarter_spacing_is_refused():
     from csph_cli.case import CaseError
 

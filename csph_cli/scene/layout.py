@@ -195,12 +195,13 @@ def _clear_of(px, pz, cut, gap, dx) -> np.ndarray:
 
 def _jittered(fx, fz, surface, amplitude, cut, bw_poly, dx, gap, seed=20101):
     """Each node moved by a uniform offset of up to `amplitude` in x and z, where the moved
-    particle still keeps `gap` from every boundary line, stays out of the breakwater and
+    particle still keeps `gap` from every boundary line without crossing one (a node nearer a
+    line than the offset could otherwise land behind it), stays out of the breakwater and
     below its free surface less half a spacing; elsewhere it stays on its node."""
     rng = np.random.default_rng(seed)
     jx = fx + rng.uniform(-amplitude, amplitude, fx.size)
     jz = fz + rng.uniform(-amplitude, amplitude, fz.size)
-    ok = _clear_of(jx, jz, cut, gap, dx)
+    ok = _clear_of(jx, jz, cut, gap, dx) & ~geo.crosses_segments(fx, fz, jx, jz, cut)
     ok &= jz <= surface - 0.5 * dx + 1e-9 * dx
     if bw_poly is not None:
         ok &= ~geo.inside_polygon(jx, jz, bw_poly)
