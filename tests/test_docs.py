@@ -48,3 +48,17 @@ def test_every_docs_script_loads_against_todays_api(script):
     assert 'if __name__ == "__main__":' in text
     spec = importlib.util.spec_from_file_location(f"docs_script_{script.stem}", script)
     spec.loader.exec_module(importlib.util.module_from_spec(spec))
+
+
+def test_the_case_file_page_has_a_row_for_every_sph_key_and_none_other():
+    """docs/user/case-file.md's `sph.KEY` rows name exactly the keys the schema takes (a key
+    added to case/schema.py without its row, or a row left for a key that went, fails)."""
+    from csph_cli.case.schema import SPH
+
+    text = (ROOT / "docs" / "user" / "case-file.md").read_text()
+    rows = set()
+    for line in text.splitlines():
+        if line.startswith("| `sph."):
+            first_cell = line.split("|")[1]
+            rows |= {m.split(".")[1] for m in re.findall(r"`(sph\.[\w.]+)`", first_cell)}
+    assert rows == set(SPH.model_fields)
