@@ -256,12 +256,6 @@ def test_flume_fluid_fills_up_to_the_face(slope, scheme, gap):
         assert np.sum(x > TOE) > 50
 
 
-def wendland_w(r, h):
-    """Wendland C2 in 2D (the modern preset's kernel), written here afresh."""
-    q = np.asarray(r) / h
-    return np.where(q < 2.0, 7.0 / (4.0 * math.pi * h * h) * (1 - q / 2) ** 4 * (2 * q + 1), 0.0)
-
-
 @pytest.mark.parametrize("gap, lo, hi", [(None, 0.985, 1.015), (0.4, 0.80, 0.95)])
 def test_a_sloped_face_s_water_fills_the_kernel(gap, lo, hi, monkeypatch):
     """Beside layered walls (the modern preset's mDBC) the fluid and wall particles together
@@ -271,7 +265,9 @@ def test_a_sloped_face_s_water_fills_the_kernel(gap, lo, hi, monkeypatch):
     fell into the face at nearly g and circulated for tens of seconds
     (docs/notes/2026-12-21-walls.md)."""
     import csph_cli.scene.layout as layout
+    from csph_cli.model.kernel import wendland_of_r
 
+    wendland = np.vectorize(wendland_of_r)  # the preset's kernel
     if gap is not None:
         monkeypatch.setattr(layout, "start_gap", lambda boundary: gap)
     dx = 0.02
@@ -289,7 +285,7 @@ def test_a_sloped_face_s_water_fills_the_kernel(gap, lo, hi, monkeypatch):
     for i in np.flatnonzero(near):
         r_f = np.hypot(fx - fx[i], fz - fz[i])
         r_b = np.hypot(bx - fx[i], bz - fz[i])
-        sums.append(dx * dx * (wendland_w(r_f, h).sum() + wendland_w(r_b, h).sum()))
+        sums.append(dx * dx * (wendland(r_f, h).sum() + wendland(r_b, h).sum()))
     assert lo < min(sums) and max(sums) < hi
 
 
