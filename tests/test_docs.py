@@ -62,3 +62,12 @@ def test_the_case_file_page_has_a_row_for_every_sph_key_and_none_other():
             first_cell = line.split("|")[1]
             rows |= {m.split(".")[1] for m in re.findall(r"`(sph\.[\w.]+)`", first_cell)}
     assert rows == set(SPH.model_fields)
+
+
+def test_the_case_file_pages_preset_table_is_the_ingredient_table():
+    """The table of each preset's values and where each key reaches the compiled code is the
+    one csph_cli/ingredients.py makes (a preset changed there, or a row edited by hand here,
+    fails)."""
+    from csph_cli.ingredients import preset_table
+
+    assert preset_table() in (ROOT / "docs" / "user" / "case-file.md").read_text()

@@ -369,8 +369,8 @@ def test_paddle_mdbc_beside_dynamic_walls():
     assert np.array_equal(hybrid.S[st.DRHO, fix], walls.S[st.DRHO, fix])
     assert np.any(hybrid.S[st.DRHO, fix] != 0.0)
     # paddle mDBC costs a scene without a paddle nothing: it is not switched on
-    assert hybrid.prm[pm.MDBC_PADDLE] == 1.0
-    assert tank(boundary="dynamic", paddle_boundary="mdbc")[1].prm[pm.MDBC_PADDLE] == 0.0
+    assert hybrid.prm[pm.PADDLE_BOUNDARY] == 1.0
+    assert tank(boundary="dynamic", paddle_boundary="mdbc")[1].prm[pm.PADDLE_BOUNDARY] == 0.0
 
 
 def test_paddle_mdbc_needs_dynamic_walls():

@@ -206,7 +206,7 @@ def test_written_field_reanalyses_the_same(tmp_path):
     """write_streaming on a synthetic accumulator in the 2:1 case, then reanalyse from the
     files: the same findings, and the figures."""
     from csph_cli.case import load_case
-    from csph_cli.output.streaming import reanalyse, write_streaming
+    from csph_cli.run.streaming_report import reanalyse, write_streaming
 
     case = load_case("cases/slope_2to1.yaml", {"analysis.steady_streaming.periods": 4})
     rng = np.random.default_rng(9)

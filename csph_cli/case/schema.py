@@ -13,9 +13,18 @@ import math
 import re
 from typing import Annotated, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, Strict, field_validator, model_validator
+from pydantic import (
+    BaseModel,
+    ConfigDict,
+    Field,
+    Strict,
+    create_model,
+    field_validator,
+    model_validator,
+)
 from pydantic_core import PydanticCustomError
 
+from .. import ingredients
 from .presets import ABSORBER_Q, DEFAULT_SCHEME, PRESETS, overlay
 
 # Strict scalar types; ints are still accepted for floats by pydantic's strict float.
@@ -233,40 +242,10 @@ class Shifting(_Model):
     surface_threshold: Annotated[float, Strict(), Field(gt=0, le=2)] = 1.5  # div r below: surface
 
 
-class SPH(_Model):
+class _SPHRules(_Model):
     """The numerical scheme. `scheme` picks a preset (presets.py); every other key overrides
-    one ingredient of it. The resolved case shows every value."""
-
-    scheme: Literal["paper", "modern"] = DEFAULT_SCHEME
-    kernel: Literal["cubic", "wendland"]
-    h_factor: Annotated[float, Strict(), Field(ge=0.5, le=3)]
-    sound_speed_factor: Pos
-    gamma: Pos
-    viscosity: Literal["artificial", "laminar"]
-    alpha: NonNeg
-    beta: NonNeg
-    # factor on the artificial viscosity between fluid and boundary particles (DualSPHysics'
-    # ViscoBoundFactor); 1 = the same as between fluid particles
-    wall_viscosity: Annotated[float, Strict(), Field(ge=0, le=1)]
-    nu: NonNeg  # kinematic viscosity of the laminar term (m2/s)
-    xsph: Annotated[float, Strict(), Field(ge=0, le=1)]
-    shepard_every: Annotated[int, Strict(), Field(ge=0)]  # 0 = off
-    # plain: eq. (18); hydrostatic: on the density less its hydrostatic part (model/shepard.py)
-    shepard_form: Literal["plain", "hydrostatic"]
-    boundary: Literal["lennard_jones", "dynamic", "mdbc"]
-    # the paddle's own boundary model: as the walls', or mDBC beside dynamic walls
-    paddle_boundary: Literal["same", "mdbc"]
-    # radius, in spacings, of the contact guard between fluid and mDBC particles
-    # (model/boundary_mdbc.py); 0 = off
-    mdbc_guard: Annotated[float, Strict(), Field(ge=0, le=1)]
-    boundary_layers: Annotated[int, Strict(), Field(ge=1, le=8)] | None = None  # None: fill 2h
-    lj: LennardJones = Field(default_factory=LennardJones)
-    density_diffusion: DensityDiffusion | None
-    integrator: Literal["predictor_corrector", "symplectic", "pec"]
-    shifting: Shifting | None
-    cfl: Annotated[float, Strict(), Field(gt=0, le=1)]
-    out_of_range: Literal["stop", "retire"]
-    density_range: Pair  # [lo, hi] of rho / rho0 outside which a particle is a casualty
+    one ingredient of it. The resolved case shows every value. The fields are made from the
+    ingredient table (csph_cli/ingredients.py) below."""
 
     @model_validator(mode="before")
     @classmethod
@@ -290,7 +269,7 @@ class SPH(_Model):
         return merged
 
     @model_validator(mode="after")
-    def _resolve(self) -> SPH:
+    def _resolve(self) -> _SPHRules:
         lo, hi = self.density_range
         if not 0 < lo < 1 < hi:
             raise _fail("must be [lo, hi] with 0 < lo < 1 < hi (fractions of rho0)",
@@ -309,7 +288,7 @@ class SPH(_Model):
     def departures(self) -> dict:
         """The keys whose value differs from the preset's, as plain values (what a run adds to
         its scheme; the reports print it beside the scheme's name)."""
-        preset = SPH(scheme=self.scheme).model_dump(mode="json")
+        preset = type(self)(scheme=self.scheme).model_dump(mode="json")
         mine = self.model_dump(mode="json")
         # a paddle that follows other walls is implied by them, not chosen
         preset["paddle_boundary"] = _preset_paddle(PRESETS[self.scheme]["paddle_boundary"],
@@ -337,6 +316,38 @@ class SPH(_Model):
             "wall_viscosity", "shepard_form", "paddle_boundary"))
         dd = self.density_diffusion
         return same and (dd is None or dd.type == "molteni") and self.boundary_layers == 1
+
+
+_SECTIONS = {"LennardJones": LennardJones, "DensityDiffusion": DensityDiffusion,
+             "Shifting": Shifting}
+
+
+def _annotation(ing: ingredients.Ingredient) -> object:
+    """The schema's type of an ingredient, from what the table allows."""
+    allowed = ing.allowed
+    if isinstance(allowed, ingredients.Choice):
+        kind = Literal[allowed.words]
+    elif isinstance(allowed, ingredients.Number):
+        bounds = {} if allowed.low is None else {"gt" if allowed.above else "ge": allowed.low}
+        if allowed.high is not None:
+            bounds["le"] = allowed.high
+        kind = Annotated[int if allowed.whole else float, Strict(), Field(**bounds)]
+    elif isinstance(allowed, ingredients.Pair):
+        kind = Pair
+    else:
+        kind = _SECTIONS[allowed.model]
+        if allowed.optional:
+            kind = kind | None
+    if ing.paper is None or ing.modern is None:
+        kind = kind | None  # none is a preset's value: filled in or off
+    return kind
+
+
+SPH = create_model(
+    "SPH", __base__=_SPHRules, __module__=__name__,
+    scheme=(Literal["paper", "modern"], DEFAULT_SCHEME),
+    **{ing.name: (_annotation(ing), Field(description=ing.doc))
+       for ing in ingredients.INGREDIENTS})
 
 
 class Time(_Model):

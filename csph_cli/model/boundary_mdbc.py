@@ -27,7 +27,7 @@ from .params import (
     GAMMA,
     GZ,
     KERNEL,
-    MDBC_PADDLE,
+    PADDLE_BOUNDARY,
     RHO_REF,
     SIGMA_K,
     H,
@@ -51,7 +51,7 @@ def mdbc_density(S, n, prm, cstart):
     support2 = 4.0 * h * h
     rho_ref, b_tait, gamma, g = prm[RHO_REF], prm[B_TAIT], prm[GAMMA], -prm[GZ]
     walls = int(prm[BOUNDARY]) == BOUNDARY_MDBC
-    paddle = walls or prm[MDBC_PADDLE] > 0.0  # or the paddle alone, beside dynamic walls
+    paddle = walls or prm[PADDLE_BOUNDARY] > 0.0  # or the paddle alone, beside dynamic walls
     for a in prange(n):
         k = S[KIND, a]
         if not ((k == FIXED and walls) or (k == PADDLE and paddle)):

@@ -8,7 +8,17 @@ import math
 import numpy as np
 
 from .jit import serial
-from .params import OUT_OF_RANGE, OUT_RETIRE, RHO_HI, RHO_LO, RHO_REF, XMAX, XMIN, ZMAX, ZMIN
+from .params import (
+    OUT_OF_RANGE,
+    OUT_OF_RANGE_RETIRE,
+    RHO_HI,
+    RHO_LO,
+    RHO_REF,
+    XMAX,
+    XMIN,
+    ZMAX,
+    ZMIN,
+)
 from .state import FLUID, ID, KIND, RETIRED, RHO, U, W, X, Z
 
 CAPACITY = 4096  # casualties kept per chunk; the count goes on past it
@@ -31,7 +41,7 @@ def retire_out_of_range(S, n, prm, t, record, count):
     """
     xmin, xmax, zmin, zmax = prm[XMIN], prm[XMAX], prm[ZMIN], prm[ZMAX]
     rho_ref, lo, hi = prm[RHO_REF], prm[RHO_LO], prm[RHO_HI]
-    retire = int(prm[OUT_OF_RANGE]) == OUT_RETIRE
+    retire = int(prm[OUT_OF_RANGE]) == OUT_OF_RANGE_RETIRE
     status, bad, left = OK, -1, 0
     largest = 0.0
     for i in range(n):

@@ -8,7 +8,7 @@ from .jit import parallel, prange
 from .params import (
     B_TAIT,
     BOUNDARY,
-    BOUNDARY_LJ,
+    BOUNDARY_LENNARD_JONES,
     BOUNDARY_MDBC,
     CELL_REACH,
     GAMMA,
@@ -18,7 +18,7 @@ from .params import (
     LJ_N1,
     LJ_N2,
     LJ_R0,
-    MDBC_PADDLE,
+    PADDLE_BOUNDARY,
     RHO_REF,
 )
 from .state import FIXED, FLUID, KIND, MASS, PADDLE, RHO, U, W, X, Z
@@ -39,9 +39,9 @@ def energies(S, prm, cstart):
     """
     rho0, b, gamma, g = prm[RHO_REF], prm[B_TAIT], prm[GAMMA], -prm[GZ]
     boundary = int(prm[BOUNDARY])
-    springs = boundary == BOUNDARY_LJ
+    springs = boundary == BOUNDARY_LENNARD_JONES
     mdbc_walls = boundary == BOUNDARY_MDBC
-    mdbc_paddle = mdbc_walls or prm[MDBC_PADDLE] > 0.0
+    mdbc_paddle = mdbc_walls or prm[PADDLE_BOUNDARY] > 0.0
     d_lj, r0, n1, n2 = prm[LJ_D], prm[LJ_R0], prm[LJ_N1], prm[LJ_N2]
     guard_r0 = prm[GUARD_R0]  # the contact guard, set only where mDBC particles exist
     guard = guard_r0 > 0.0

@@ -3,7 +3,8 @@
 numba's on-disk cache checks only the source file of each function, not of the functions it
 calls: after an edit to `rates.py`, a cached `step.advance` would keep running the old rates.
 So the cache lives in a folder keyed by a hash of every source file of this package's model
-layer; any edit there starts a fresh cache.
+layer and of the ingredient table (whose choice codes the kernels compile in); any edit there
+starts a fresh cache.
 """
 
 import hashlib
@@ -15,7 +16,8 @@ import numba
 
 def _model_source_hash() -> str:
     digest = hashlib.sha256()
-    for path in sorted(Path(__file__).parent.glob("*.py")):
+    here = Path(__file__).parent
+    for path in [*sorted(here.glob("*.py")), here.parent / "ingredients.py"]:
         digest.update(path.name.encode())
         digest.update(path.read_bytes())
     return digest.hexdigest()[:16]

@@ -13,7 +13,7 @@ from .params import (
     ALPHA,
     BETA,
     BOUNDARY,
-    BOUNDARY_LJ,
+    BOUNDARY_LENNARD_JONES,
     BOUNDARY_MDBC,
     C_REF,
     CELL_REACH,
@@ -23,13 +23,13 @@ from .params import (
     LJ_N1,
     LJ_N2,
     LJ_R0,
-    MDBC_PADDLE,
     NU,
+    PADDLE_BOUNDARY,
     R2_SOFTENING,
     SIGMA_K,
     VISCOSITY,
     VISCOSITY_LAMINAR,
-    WALL_VISC,
+    WALL_VISCOSITY,
     H,
 )
 from .state import FLUID, ID, KIND, MASS, NX, NZ, PADDLE, RETIRED, RHO, C, P, U, W, X, Z
@@ -48,14 +48,14 @@ def boundary_reactions(S, n, prm, cstart, wanted, out):
     eta2, alpha, beta = prm[R2_SOFTENING], prm[ALPHA], prm[BETA]
     lj_d, r0, n1, n2 = prm[LJ_D], prm[LJ_R0], prm[LJ_N1], prm[LJ_N2]
     boundary = int(prm[BOUNDARY])
-    lj = boundary == BOUNDARY_LJ
+    lj = boundary == BOUNDARY_LENNARD_JONES
     mdbc = boundary == BOUNDARY_MDBC
     guard_r0 = prm[GUARD_R0]
     guard2 = guard_r0 * guard_r0
     c_ref = prm[C_REF]
-    paddle_mdbc = prm[MDBC_PADDLE] > 0.0
+    paddle_mdbc = prm[PADDLE_BOUNDARY] > 0.0
     laminar = int(prm[VISCOSITY]) == VISCOSITY_LAMINAR
-    nu, wall_visc = prm[NU], prm[WALL_VISC]
+    nu, wall_visc = prm[NU], prm[WALL_VISCOSITY]
     reach = int(prm[CELL_REACH])
     support2 = 4.0 * h * h
     for b in prange(n):

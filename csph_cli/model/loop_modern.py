@@ -18,17 +18,20 @@ from .paddle import move_paddle
 from .params import (
     ABS_GAIN,
     BOUNDARY,
-    BOUNDARY_LJ,
+    BOUNDARY_LENNARD_JONES,
     BOUNDARY_MDBC,
     DAMP_RATE,
     DIFFUSION,
     DIFFUSION_ANTUONO,
     DT_MIN,
-    MDBC_PADDLE,
+    INTEGRATOR_PEC,
+    INTEGRATOR_PREDICTOR_CORRECTOR,
+    INTEGRATOR_SYMPLECTIC,
     PAD_TYPE,
+    PADDLE_BOUNDARY,
     PADDLE_NONE,
     SHEPARD_EVERY,
-    SHEPARD_HYDRO,
+    SHEPARD_FORM,
     SHIFT_A,
 )
 from .rates_modern import compute_rates_modern
@@ -44,7 +47,8 @@ from .symplectic import (
     symplectic_predict,
 )
 
-PREDICTOR_CORRECTOR, SYMPLECTIC, PEC = 0, 1, 2
+PREDICTOR_CORRECTOR, SYMPLECTIC, PEC = (INTEGRATOR_PREDICTOR_CORRECTOR, INTEGRATOR_SYMPLECTIC,
+                                      INTEGRATOR_PEC)
 # rows the one-evaluation scheme keeps from step to step: the carried ones and its last rates
 ROWS_PEC = PADDLE_POWER + 1  # through the rates, the dt bound and the paddle power
 
@@ -52,7 +56,7 @@ ROWS_PEC = PADDLE_POWER + 1  # through the rates, the dt bound and the paddle po
 @serial
 def prepare_rates(S, n, prm, cstart):
     """What the gather reads besides the state: mDBC densities, the renormalised gradient."""
-    if int(prm[BOUNDARY]) == BOUNDARY_MDBC or prm[MDBC_PADDLE] > 0.0:
+    if int(prm[BOUNDARY]) == BOUNDARY_MDBC or prm[PADDLE_BOUNDARY] > 0.0:
         mdbc_density(S, n, prm, cstart)
         boundary_state(S, n, prm)
     if int(prm[DIFFUSION]) == DIFFUSION_ANTUONO:
@@ -62,7 +66,7 @@ def prepare_rates(S, n, prm, cstart):
 @serial
 def finish_densities(S, n, prm):
     """Boundary densities kept at or above rho0, then pressures and sound speeds of all."""
-    if int(prm[BOUNDARY]) != BOUNDARY_LJ:
+    if int(prm[BOUNDARY]) != BOUNDARY_LENNARD_JONES:
         clamp_boundary_density(S, n, prm)
     equation_of_state_all(S, n, prm)
 
@@ -97,7 +101,7 @@ def advance_modern(S, S2, prm, pst, cstart, cell_of, cursor, order, t, t_stop, s
         S, S2 = S2, S
         swapped = not swapped
         if shepard_every > 0 and step > 0 and step % shepard_every == 0:
-            if prm[SHEPARD_HYDRO] > 0.0:
+            if prm[SHEPARD_FORM] > 0.0:
                 shepard_filter_hydrostatic(S, n, prm, cstart)
             else:
                 shepard_filter(S, n, prm, cstart)

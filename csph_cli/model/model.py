@@ -1,10 +1,11 @@
 """The Model: particle state, parameters and scratch buffers, and the calls into numba."""
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field, make_dataclass
 
 import numpy as np
 
+from .. import ingredients
 from . import paddle_state as ps
 from . import params as pm
 from .casualties import casualty_buffer
@@ -12,7 +13,7 @@ from .cells import bin_particles, permute_carried
 from .eos import equation_of_state, equation_of_state_all, tait_density
 from .kernel import sigma_2d, sigma_wendland_2d
 from .loads import boundary_reactions
-from .loop_modern import PEC, PREDICTOR_CORRECTOR, SYMPLECTIC, advance_modern
+from .loop_modern import advance_modern
 from .paddle import move_paddle
 from .paddle_state import new_paddle_state
 from .probes import gauge_buffer, runup_level, sample_points, surface_share
@@ -46,52 +47,36 @@ from .step import STATUS_TEXT, advance
 GAUGE_KIND = {"surface": 0, "velocity": 1, "pressure": 2, "overtopping": 3}
 
 
-@dataclass
-class Physics:
-    """Resolved physical and numerical constants of a run (what `csph check` prints)."""
-
-    spacing: float
-    h: float
-    rho_ref: float
-    gravity: float
-    depth: float
-    wave_height: float
-    c_ref: float
-    b_tait: float
-    gamma: float
-    alpha: float
-    beta: float
-    xsph: float
-    lj_d: float
-    lj_n1: int
-    lj_n2: int
-    cfl: float
-    shepard_every: int
-    shepard_hydrostatic: bool = False  # the filter on the density less its hydrostatic part
-    paddle_mdbc: bool = False  # the paddle's density by mDBC beside dynamic walls
-    mdbc_guard: float = 0.0  # radius of the contact guard at mDBC particles, in spacings
-    rho_tol: float = 0.2
-    # cells of side 2h / reach; 2 measured faster (docs/developer/performance.md)
-    cell_reach: int = 2
-    density_diffusion: float = 0.0  # delta of the density diffusion; 0 = the paper
-    # the modern scheme's choices (params.py codes); the defaults are the paper's
-    diffusion: str = "molteni"  # molteni | antuono | fourtakas (when density_diffusion > 0)
-    kernel: str = "cubic"
-    viscosity: str = "artificial"
-    nu: float = 1.0e-6
-    boundary: str = "lennard_jones"
-    integrator: str = "predictor_corrector"
-    shifting: float = 0.0  # A of Lind's shifting; 0 = off
-    shifting_surface: float = 1.5
-    out_of_range: str = "stop"
-    density_range: tuple[float, float] = (0.8, 1.2)
-    wall_viscosity: float = 1.0  # factor on the artificial viscosity between fluid and walls
-    paper_loop: bool = True  # every ingredient the paper's: its own compiled loop runs it
-
+class _PhysicsMethods:
     @property
     def dt_acoustic(self) -> float:
         """The viscous/CFL bound of a fluid at rest: CFL h / c_s."""
         return self.cfl * self.h / self.c_ref
+
+    @property
+    def lj_d(self) -> float:
+        """D of the Lennard-Jones wall force, eq. (10): as given, or g (d + H)."""
+        d = self.lj.get("D")
+        return d if d is not None else self.gravity * (self.depth + self.wave_height)
+
+    @property
+    def sph(self) -> dict:
+        """Every ingredient's value, by its case key."""
+        return {ing.name: getattr(self, ing.name) for ing in ingredients.INGREDIENTS}
+
+
+# Resolved physical and numerical constants of a run (what `csph check` prints): the run's own
+# (spacing, h, c_s, ...), then one field per ingredient of the table, named as its `sph` key and
+# holding its resolved value (a section as a mapping, none as None)
+Physics = make_dataclass(
+    "Physics",
+    [("spacing", float), ("h", float), ("rho_ref", float), ("gravity", float), ("depth", float),
+     ("wave_height", float), ("c_ref", float), ("b_tait", float),
+     ("paper_loop", bool),  # every ingredient the paper's: its own compiled loop runs it
+     *((ing.name, object) for ing in ingredients.INGREDIENTS),
+     # cells of side 2h / reach; 2 measured faster (docs/developer/performance.md)
+     ("cell_reach", int, field(default=2))],
+    bases=(_PhysicsMethods,))
 
 
 @dataclass
@@ -197,29 +182,24 @@ class Model:
         cell = 2.0 * ph.h / ph.cell_reach
         ncx = max(1, math.ceil((xmax - xmin) / cell))
         ncz = max(1, math.ceil((zmax - zmin) / cell))
+        run = ingredients.Run(spacing=ph.spacing, rho_ref=ph.rho_ref,
+                              g_depth=ph.gravity * (ph.depth + ph.wave_height),
+                              has_paddle=paddle is not None)
         self.prm = pm.pack(
-            h=ph.h, sigma=sigma_2d(ph.h), rho_ref=ph.rho_ref, b_tait=ph.b_tait, gamma=ph.gamma,
-            c_ref=ph.c_ref, alpha=ph.alpha, beta=ph.beta, r2_softening=0.01 * ph.h ** 2,
-            xsph=ph.xsph,
-            lj_d=ph.lj_d, lj_r0=ph.spacing, lj_n1=ph.lj_n1, lj_n2=ph.lj_n2, gx=0.0,
-            gz=-ph.gravity, cfl=ph.cfl, cell=cell, xmin=xmin, zmin=zmin, ncx=ncx, ncz=ncz,
-            xmax=xmax, zmax=zmax, rho_tol=ph.rho_tol, dt_min=1e-3 * ph.dt_acoustic,
-            shepard_every=ph.shepard_every, cell_reach=ph.cell_reach,
-            delta=ph.density_diffusion, pad_dir=1.0, **_option_params(ph))
+            h=ph.h, sigma=sigma_2d(ph.h), rho_ref=ph.rho_ref, b_tait=ph.b_tait, c_ref=ph.c_ref,
+            sigma_k=sigma_wendland_2d(ph.h) if ph.kernel == "wendland" else sigma_2d(ph.h),
+            r2_softening=0.01 * ph.h ** 2, lj_r0=ph.spacing, gx=0.0, gz=-ph.gravity, cell=cell,
+            xmin=xmin, zmin=zmin, ncx=ncx, ncz=ncz, xmax=xmax, zmax=zmax,
+            dt_min=1e-3 * ph.dt_acoustic, cell_reach=ph.cell_reach, pad_dir=1.0,
+            **ingredients.parameter_values(ph.sph, run))
         if paddle is not None:
             self.prm[pm.PAD_TYPE] = pm.PADDLE_FLAP if paddle.kind == "flap" else pm.PADDLE_PISTON
             self.prm[pm.PAD_X], self.prm[pm.PAD_HZ] = paddle.x, paddle.hinge_z
             self.prm[pm.PAD_ARM], self.prm[pm.PAD_AMP] = paddle.arm, 0.5 * paddle.stroke
             self.prm[pm.PAD_OMEGA], self.prm[pm.PAD_RAMP] = paddle.omega, paddle.ramp
             self.prm[pm.PAD_DIR] = paddle.direction
-            # mDBC for the paddle only where there is one: a scene without a paddle pays nothing
-            self.prm[pm.MDBC_PADDLE] = 1.0 if ph.paddle_mdbc else 0.0
             if paddle.absorbing is not None:
                 self._set_absorber(paddle.absorbing, paddle.omega)
-        if ph.boundary == "mdbc" or (paddle is not None and ph.paddle_mdbc):
-            # mDBC particles' pressure does not rise as water closes on them (it comes from
-            # the water's own): closer than mdbc_guard dx, a contact guard stops what would pass
-            self.prm[pm.GUARD_R0] = ph.mdbc_guard * ph.spacing
         ncells = ncx * ncz
         self.cstart = np.zeros(ncells + 2, dtype=np.int64)
         self._cursor = np.zeros(ncells + 1, dtype=np.int64)
@@ -320,8 +300,7 @@ class Model:
 
     @property
     def _integrator(self) -> int:
-        return {"symplectic": SYMPLECTIC, "pec": PEC}.get(self.physics.integrator,
-                                                           PREDICTOR_CORRECTOR)
+        return getattr(pm, f"INTEGRATOR_{self.physics.integrator.upper()}")
 
     def _collect_casualties(self) -> None:
         """Move the chunk's out-of-range casualties from the compiled record to the list."""
@@ -386,34 +365,13 @@ class Model:
         """The wet fraction a run-up wire `offset` in front of a face reads the surface at: a
         level surface's there (probes.surface_share); 1/2 beside Lennard-Jones walls, whose wet
         fraction is the fluid's sum alone and whose water stands off the face."""
-        if int(self.prm[pm.BOUNDARY]) == pm.BOUNDARY_LJ:
+        if int(self.prm[pm.BOUNDARY]) == pm.BOUNDARY_LENNARD_JONES:
             return 0.5
         return surface_share(nx, nz, offset, float(self.prm[pm.H]), float(self.prm[pm.SIGMA]))
 
     def fluid_mass(self) -> float:
         """Total mass of the fluid still in play."""
         return float(self.S[MASS][self.S[KIND] == FLUID].sum())
-
-
-def _option_params(ph: Physics) -> dict:
-    """The modern scheme's codes and constants for the parameter array."""
-    return {
-        "kernel": pm.KERNEL_WENDLAND if ph.kernel == "wendland" else pm.KERNEL_CUBIC,
-        "sigma_k": sigma_wendland_2d(ph.h) if ph.kernel == "wendland" else sigma_2d(ph.h),
-        "diffusion": ({"molteni": pm.DIFFUSION_MOLTENI, "antuono": pm.DIFFUSION_ANTUONO,
-                       "fourtakas": pm.DIFFUSION_FOURTAKAS}[ph.diffusion]
-                      if ph.density_diffusion > 0 else pm.DIFFUSION_NONE),
-        "viscosity": (pm.VISCOSITY_LAMINAR if ph.viscosity == "laminar"
-                      else pm.VISCOSITY_ARTIFICIAL),
-        "nu": ph.nu,
-        "boundary": {"lennard_jones": pm.BOUNDARY_LJ, "dynamic": pm.BOUNDARY_DYNAMIC,
-                     "mdbc": pm.BOUNDARY_MDBC}[ph.boundary],
-        "shift_a": ph.shifting, "shift_surface": ph.shifting_surface,
-        "rho_lo": ph.density_range[0] * ph.rho_ref, "rho_hi": ph.density_range[1] * ph.rho_ref,
-        "wall_visc": ph.wall_viscosity,
-        "shepard_hydro": 1.0 if ph.shepard_hydrostatic else 0.0,
-        "out_of_range": pm.OUT_RETIRE if ph.out_of_range == "retire" else pm.OUT_STOP,
-    }
 
 
 def _boundary_pressure(bx, bz, fx, fz, surface, ph: Physics) -> np.ndarray:

@@ -1,35 +1,39 @@
 """Scalar parameters of a run, packed into one float64 array that every kernel takes.
 
 Names are the integer indices below; `pack` builds the array from keyword values so that the
-numba code never sees a Python object. They are constants of the run (the relaxed start sets
-the damping zone's for its own span); what changes from step to step, the active absorber's
-correction and filter, is the paddle's state, an array of its own (paddle_state.py).
+numba code never sees a Python object. The first indices are the run's own constants (its
+spacing, box, gravity, paddle motion, absorber and damping zone); the rest, and the codes of
+every choice (BOUNDARY_MDBC, KERNEL_WENDLAND, ...), come from the ingredient table
+(csph_cli/ingredients.py), which says what fills each. All are constants of the run (the
+relaxed start sets the damping zone's for its own span); what changes from step to step, the
+active absorber's correction and filter, is the paddle's state, an array of its own
+(paddle_state.py).
 """
 
 import numpy as np
 
-(H, SIGMA, RHO_REF, B_TAIT, GAMMA, C_REF, ALPHA, BETA, R2_SOFTENING, XSPH, LJ_D, LJ_R0, LJ_N1,
- LJ_N2, GX, GZ, CFL, CELL, XMIN, ZMIN, NCX, NCZ, XMAX, ZMAX, RHO_TOL, DT_MIN, SHEPARD_EVERY,
- PAD_TYPE, PAD_X, PAD_HZ, PAD_ARM, PAD_AMP, PAD_OMEGA, PAD_RAMP, CELL_REACH, DELTA,
- PAD_DIR, KERNEL, SIGMA_K, DIFFUSION, VISCOSITY, NU, BOUNDARY, SHIFT_A, SHIFT_SURFACE, RHO_LO,
- RHO_HI, OUT_OF_RANGE, WALL_VISC,
+from ..ingredients import choice_codes, parameter_names
+
+(H, SIGMA, SIGMA_K, RHO_REF, B_TAIT, C_REF, R2_SOFTENING, LJ_R0, GX, GZ, CELL, CELL_REACH,
+ XMIN, ZMIN, NCX, NCZ, XMAX, ZMAX, DT_MIN,
+ PAD_TYPE, PAD_X, PAD_HZ, PAD_ARM, PAD_AMP, PAD_OMEGA, PAD_RAMP, PAD_DIR,
  ABS_GAIN, ABS_OFFSET, ABS_DELAY, ABS_COS, ABS_Q, ABS_TAU, ABS_LIMIT, ABS_SWL, ABS_SCAN_FROM,
- DAMP_A, DAMP_B, DAMP_RATE, SHEPARD_HYDRO, MDBC_PADDLE, GUARD_R0) = range(64)
-NPARAMS = 64
+ DAMP_A, DAMP_B, DAMP_RATE) = range(39)
+RUN_NAMES = tuple(name for name, value in sorted(
+    ((k, v) for k, v in globals().items() if k.isupper() and isinstance(v, int)),
+    key=lambda kv: kv[1]))
+INGREDIENT_NAMES = parameter_names()
+NAMES = RUN_NAMES + INGREDIENT_NAMES
+# the ingredients' indices (KERNEL, BOUNDARY, GUARD_R0, ...) follow the run's, in table order
+globals().update({name: len(RUN_NAMES) + i for i, name in enumerate(INGREDIENT_NAMES)})
+NPARAMS = len(NAMES)
 
 PADDLE_NONE, PADDLE_FLAP, PADDLE_PISTON = 0, 1, 2
-# codes of the modern scheme's options (model/rates_modern.py, loop_modern.py); the paper's
-# scheme ignores them
-KERNEL_CUBIC, KERNEL_WENDLAND = 0, 1
-DIFFUSION_NONE, DIFFUSION_MOLTENI, DIFFUSION_ANTUONO, DIFFUSION_FOURTAKAS = 0, 1, 2, 3
-VISCOSITY_ARTIFICIAL, VISCOSITY_LAMINAR = 0, 1
-BOUNDARY_LJ, BOUNDARY_DYNAMIC, BOUNDARY_MDBC = 0, 1, 2
-OUT_STOP, OUT_RETIRE = 0, 1
+# a choice's code is its index among the words the table allows (BOUNDARY_LENNARD_JONES = 0,
+# BOUNDARY_DYNAMIC = 1, BOUNDARY_MDBC = 2, ...); the paper's loop ignores them
+globals().update(choice_codes())
 
-_CODES = ("PADDLE_", "KERNEL_", "DIFFUSION_", "VISCOSITY_", "BOUNDARY_", "OUT_STOP", "OUT_RETIRE")
-_NAMES = {name: value for name, value in globals().items()
-          if name.isupper() and isinstance(value, int) and not name.startswith(("N", *_CODES))}
-_NAMES.update(NCX=NCX, NCZ=NCZ, NU=NU)
+_INDEX = {name: i for i, name in enumerate(NAMES)}
 
 
 def pack(**values: float) -> np.ndarray:
@@ -37,7 +41,7 @@ def pack(**values: float) -> np.ndarray:
     prm = np.zeros(NPARAMS, dtype=np.float64)
     for key, value in values.items():
         name = key.upper()
-        if name not in _NAMES:
+        if name not in _INDEX:
             raise KeyError(f"unknown model parameter {key!r}")
-        prm[_NAMES[name]] = value
+        prm[_INDEX[name]] = value
     return prm

@@ -9,7 +9,7 @@ from .boundary_mdbc import ghost_extrapolation
 from .cells import cell_coords, row_span
 from .jit import parallel, prange, serial
 from .kernel import cubic_grad_factor, cubic_w
-from .params import BOUNDARY, BOUNDARY_LJ, CELL_REACH, SIGMA, H
+from .params import BOUNDARY, BOUNDARY_LENNARD_JONES, CELL_REACH, SIGMA, H
 from .state import FLUID, KIND, MASS, RETIRED, RHO, P, U, W, X, Z
 
 
@@ -63,7 +63,7 @@ def interpolate_at(S, prm, cstart, xp, zp):
             bp2 += p_b * gz
     if a00 <= 0.0:
         return math.nan, math.nan, math.nan
-    if int(prm[BOUNDARY]) == BOUNDARY_LJ:
+    if int(prm[BOUNDARY]) == BOUNDARY_LENNARD_JONES:
         # the paper's walls: eq. (10) carries the load in the rows next to them, so the
         # water's pressure there is no field to extend; Shepard averages, as the paper's
         return bu0 / a00, bw0 / a00, bp0 / a00
@@ -104,7 +104,7 @@ def wet_fraction(S, prm, cstart, xp, zp):
                 fluid += w
             else:
                 wall += w
-    if int(prm[BOUNDARY]) == BOUNDARY_LJ:
+    if int(prm[BOUNDARY]) == BOUNDARY_LENNARD_JONES:
         return fluid
     return fluid / max(1.0 - wall, 0.2)  # a point inside the solid has no fluid share to find
 

@@ -25,7 +25,7 @@ from .params import (
     B_TAIT,
     BETA,
     BOUNDARY,
-    BOUNDARY_LJ,
+    BOUNDARY_LENNARD_JONES,
     BOUNDARY_MDBC,
     C_REF,
     CELL_REACH,
@@ -42,15 +42,15 @@ from .params import (
     LJ_N1,
     LJ_N2,
     LJ_R0,
-    MDBC_PADDLE,
     NU,
+    PADDLE_BOUNDARY,
     R2_SOFTENING,
     RHO_REF,
     SHIFT_A,
     SIGMA_K,
     VISCOSITY,
     VISCOSITY_LAMINAR,
-    WALL_VISC,
+    WALL_VISCOSITY,
     XSPH,
     H,
 )
@@ -101,16 +101,16 @@ def compute_rates_modern(S, n, prm, cstart):
     lj_d, r0, n1, n2 = prm[LJ_D], prm[LJ_R0], prm[LJ_N1], prm[LJ_N2]
     gx, gz = prm[GX], prm[GZ]
     boundary, diffusion = int(prm[BOUNDARY]), int(prm[DIFFUSION])
-    lj = boundary == BOUNDARY_LJ
-    dbc = boundary != BOUNDARY_LJ
+    lj = boundary == BOUNDARY_LENNARD_JONES
+    dbc = boundary != BOUNDARY_LENNARD_JONES
     mdbc = boundary == BOUNDARY_MDBC
-    paddle_mdbc = prm[MDBC_PADDLE] > 0.0  # the paddle by mDBC beside dynamic walls
+    paddle_mdbc = prm[PADDLE_BOUNDARY] > 0.0  # the paddle by mDBC beside dynamic walls
     guard_r0 = prm[GUARD_R0]  # the contact guard of mDBC particles (contact_guard_factor)
     guard = guard_r0 > 0.0
     guard2 = guard_r0 * guard_r0
     laminar = int(prm[VISCOSITY]) == VISCOSITY_LAMINAR
     nu = prm[NU]
-    wall_visc = prm[WALL_VISC]
+    wall_visc = prm[WALL_VISCOSITY]
     c_ref = prm[C_REF]
     delta_hc = prm[DELTA] * h * c_ref
     rho_ref, b_tait, gamma, g = prm[RHO_REF], prm[B_TAIT], prm[GAMMA], -prm[GZ]

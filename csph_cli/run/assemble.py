@@ -6,35 +6,23 @@ import numpy as np
 
 from ..analysis.theory import stroke_for_height, wavemaker_height_to_stroke, wavenumber
 from ..case import Case
+from ..ingredients import INGREDIENTS
 from ..model.eos import tait_b
 from ..model.model import Absorber, Model, Paddle, Physics
 from ..scene import Scene, SceneError
 
 
 def physics_of(case: Case, scene: Scene) -> Physics:
-    """c_s = factor sqrt(g (d + H)) (paper, eq. 9); D = g (d + H) unless given (eq. 10)."""
+    """c_s = factor sqrt(g (d + H)) (paper, eq. 9), B, h, and every ingredient's value."""
     sph, g = case.sph, case.gravity
-    dd = sph.density_diffusion
     d, wave_h = scene.still_level, scene.wave_height
-    v = math.sqrt(g * (d + wave_h))
-    c_ref = sph.sound_speed_factor * v
+    c_ref = sph.sound_speed_factor * math.sqrt(g * (d + wave_h))
+    values = sph.model_dump(mode="python")
     return Physics(
         spacing=scene.spacing, h=sph.h_factor * scene.spacing, rho_ref=case.fluid.density,
         gravity=g, depth=d, wave_height=wave_h, c_ref=c_ref,
-        b_tait=tait_b(case.fluid.density, c_ref, sph.gamma), gamma=sph.gamma, alpha=sph.alpha,
-        beta=sph.beta, xsph=sph.xsph,
-        lj_d=sph.lj.D if sph.lj.D is not None else g * (d + wave_h), lj_n1=sph.lj.n1,
-        lj_n2=sph.lj.n2, cfl=sph.cfl, shepard_every=sph.shepard_every,
-        shepard_hydrostatic=sph.shepard_form == "hydrostatic",
-        paddle_mdbc=sph.paddle_boundary == "mdbc", mdbc_guard=sph.mdbc_guard,
-        density_diffusion=dd.delta if dd is not None else 0.0,
-        diffusion=dd.type if dd is not None else "molteni", kernel=sph.kernel,
-        viscosity=sph.viscosity, nu=sph.nu, boundary=sph.boundary, integrator=sph.integrator,
-        shifting=sph.shifting.coefficient if sph.shifting is not None else 0.0,
-        shifting_surface=sph.shifting.surface_threshold if sph.shifting is not None else 1.5,
-        out_of_range=sph.out_of_range, density_range=tuple(sph.density_range),
-        rho_tol=sph.density_range[1] - 1.0, wall_viscosity=sph.wall_viscosity,
-        paper_loop=sph.is_paper)
+        b_tait=tait_b(case.fluid.density, c_ref, sph.gamma), paper_loop=sph.is_paper,
+        **{ing.name: values[ing.name] for ing in INGREDIENTS})
 
 
 def paddle_of(case: Case, scene: Scene) -> Paddle | None:

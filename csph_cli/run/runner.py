@@ -187,7 +187,7 @@ def run_case(case: Case, out_dir: Path | None = None, progress: bool = True,
         write_frame(frames, model)  # the state where it stopped, as the last frame
     streaming_info = None
     if streaming is not None and streaming.samples > 0:
-        from ..output.streaming import write_streaming
+        from .streaming_report import write_streaming
 
         streaming_info = write_streaming(out, streaming, case, scene.still_level)
 

@@ -19,7 +19,7 @@ from ..analysis.theory import wavelength
 from ..case import CaseLoader
 from ..output import write_json, write_text
 from ..output.report import figure, markdown_table, save, text_table
-from ..output.streaming import NOISE_LIMIT
+from ..run.streaming_report import NOISE_LIMIT
 
 NEAR_BED_Z = 0.06
 
@@ -205,7 +205,13 @@ def streaming_panels(runs: list[dict], results: list[dict], out: Path) -> None:
     the breakwater face and still water, streamlines, the found cells and the standing wave's
     antinodes and nodes (docs/verification/slopes.md)."""
     from ..output.report import draw_flume
-    from ..output.streaming import draw_streaming, flume, reflection_x, speed_norm, standing_marks
+    from ..run.streaming_report import (
+        draw_streaming,
+        flume,
+        reflection_x,
+        speed_norm,
+        standing_marks,
+    )
 
     fig, axes = figure(1, len(runs), figsize=(5 * len(runs), 3.6), squeeze=False)
     length = results[0]["L"]

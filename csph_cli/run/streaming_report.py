@@ -12,9 +12,9 @@ from ..analysis import streaming as sa
 from ..analysis.theory import wavelength
 from ..case import Case
 from ..case.schema import Breakwater
+from ..output import write_json
+from ..output.atomic import atomic_path
 from ..scene.geometry import breakwater_polygon
-from . import write_json
-from .atomic import atomic_path
 
 NOISE_LIMIT = 0.5  # above it the mean field is mostly particle noise (see noise_ratio)
 
@@ -277,7 +277,7 @@ def draw_streaming(ax, x, z, u, w, cells, antinodes, nodes, norm, lo, hi, shift=
 
 def streaming_figures(out: Path, x, z, grids: dict, summary: dict, case: Case,
                       still_level: float) -> None:
-    from .report import draw_flume, figure, save
+    from ..output.report import draw_flume, figure, save
 
     fl = flume(case)
     u, w = grids["u"], grids["w"]
