@@ -29,6 +29,7 @@ nav:
       - Wave propagation: verification/propagation.md
       - Dam breaks: verification/dambreak.md
       - Absorbing paddle: verification/absorption.md
+      - Stokes' second problem: verification/stokes.md
       - Steady streaming: verification/streaming.md
       - Walls and loads: verification/loads.md
       - Stability: verification/stability.md

@@ -105,8 +105,11 @@ def reference(S, prm):
             return -5 * sig * np.clip(1 - q / 2, 0, None) ** 3 / h ** 2
         raise NotImplementedError
 
+    period = prm[pm.PERIOD]
     for a in np.flatnonzero(live):
         rx, rz = x[a] - x, z[a] - z
+        if period > 0.0:  # periodic in x: the nearest image of each particle
+            rx = rx - period * np.round(rx / period)
         r = np.hypot(rx, rz)
         nb = live & (r < 2 * h) & (np.arange(r.size) != a)
         if kind[a] != st.FLUID:

@@ -264,3 +264,12 @@ def wavemaker_force_amplitude(kind: str, stroke: float, period: float, depth: fl
         en = np.cos(kk * z)
         f_e += u * integral(f * en) / (kk * integral(en * en)) * integral(en)
     return rho * _omega(period) * math.hypot(f_p, f_e)
+
+
+def stokes_layer(z, delta: float) -> np.ndarray:
+    """Stokes' second problem (Stokes 1851; Schlichting, Boundary-Layer Theory, sec. 5.3): over
+    a no-slip bed at z = 0 under an oscillating free stream U0 sin(omega t), the flow is
+    u = U0 Im{F(z) e^(i omega t)} with F = 1 - exp(-(1 + i) z / delta), delta = sqrt(2 nu /
+    omega). Returns F: |F| is the amplitude over U0, arg F the lead over the free stream."""
+    zeta = np.asarray(z, dtype=np.float64) / delta
+    return 1.0 - np.exp(-(1.0 + 1.0j) * zeta)

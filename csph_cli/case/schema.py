@@ -202,6 +202,27 @@ class Geometry(_Model):
     wavemaker: Wavemaker | None = None
     breakwater: Breakwater | None = None
     damping_zone: DampingZone | None = None
+    # x: what leaves the walls' right-hand end comes in at their left-hand end (the walls are
+    # then one bed line across the period)
+    periodic: Literal["x"] | None = None
+
+    @model_validator(mode="after")
+    def _periodic(self) -> Geometry:
+        if self.periodic is None:
+            return self
+        for key in ("wavemaker", "breakwater"):
+            if getattr(self, key) is not None:
+                raise _fail("a periodic flume has no ends for it to stand at", key=key,
+                            allowed="none with periodic: x")
+        line = self.walls[0]
+        xs = [p[0] for p in line]
+        rising = all(b > a for a, b in zip(xs, xs[1:], strict=False))
+        if len(self.walls) != 1 or not rising or abs(line[0][1] - line[-1][1]) > 1e-9:
+            raise _fail("with periodic: x the walls are one bed line, left to right, at the "
+                        "same height at both ends (a wall across the seam is not periodic)",
+                        key="walls", got=self.walls,
+                        allowed="[[[x0, z], ..., [x1, z]]] with x rising")
+        return self
 
     @model_validator(mode="after")
     def _facing(self) -> Geometry:
@@ -429,11 +450,20 @@ class Analysis(_Model):
     steady_streaming: SteadyStreaming | None = None
 
 
+class Forcing(_Model):
+    """A horizontal body force per unit mass on the fluid, amplitude cos(2 pi t / period): the
+    oscillating pressure gradient that drives the water over the bed under a wave (Stokes'
+    second problem; `csph validate stokes`)."""
+    amplitude: Annotated[float, Strict(), Field(gt=0, le=100)]  # m/s2
+    period: Annotated[float, Strict(), Field(gt=0, le=3600)]  # s
+
+
 class Case(_Model):
     name: Str
     gravity: Pos = 9.81
     fluid: Fluid
     geometry: Geometry
+    forcing: Forcing | None = None
     sph: SPH = Field(default_factory=SPH)
     time: Time
     output: Output = Field(default_factory=Output)

@@ -15,7 +15,7 @@ sloshing), and one under a film carries the film's pressure plus its own depth b
 
 import math
 
-from .cells import cell_coords, row_span
+from .cells import cell_coords, row_segment, row_segments, wrapped_x
 from .diffusion import hydrostatic_density_difference
 from .jit import kernel, parallel, prange
 from .kernel import kernel_grad_factor, kernel_w
@@ -48,6 +48,7 @@ def mdbc_density(S, n, prm, cstart):
     rows, writes only boundary rows, so the parallel loop has no races."""
     h, sigma, code = prm[H], prm[SIGMA_K], int(prm[KERNEL])
     reach = int(prm[CELL_REACH])
+    segments = row_segments(prm)
     support2 = 4.0 * h * h
     rho_ref, b_tait, gamma, g = prm[RHO_REF], prm[B_TAIT], prm[GAMMA], -prm[GZ]
     walls = int(prm[BOUNDARY]) == BOUNDARY_MDBC
@@ -57,45 +58,46 @@ def mdbc_density(S, n, prm, cstart):
         if not ((k == FIXED and walls) or (k == PADDLE and paddle)):
             continue
         nx, nz, d = S[NX, a], S[NZ, a], S[WD, a]
-        xg = S[X, a] + 2.0 * d * nx
+        xg = wrapped_x(S[X, a] + 2.0 * d * nx, prm)
         zg = S[Z, a] + 2.0 * d * nz
         # A (3x3, row-major) and the right-hand side
         a00 = a01 = a02 = a10 = a11 = a12 = a20 = a21 = a22 = 0.0
         b0 = b1 = b2 = b3 = 0.0
         ix, iz = cell_coords(xg, zg, prm)
         for jz in range(iz - reach, iz + reach + 1):
-            first, last = row_span(cstart, prm, ix, jz, reach)
-            for b in range(first, last):
-                if S[KIND, b] != FLUID:
-                    continue
-                dx = xg - S[X, b]
-                dz = zg - S[Z, b]
-                r2 = dx * dx + dz * dz
-                if r2 >= support2:
-                    continue
-                r = math.sqrt(r2)
-                q = r / h
-                v = S[MASS, b] / S[RHO, b]
-                w = kernel_w(q, sigma, code) * v
-                f = kernel_grad_factor(q, r, h, sigma, code) * v
-                gx, gz = f * dx, f * dz  # V_b grad_g W(r_g - r_b)
-                ex, ez = -dx, -dz  # r_b - r_g
-                rho_b = S[RHO, b]
-                a00 += w
-                a01 += ex * w
-                a02 += ez * w
-                a10 += gx
-                a11 += ex * gx
-                a12 += ez * gx
-                a20 += gz
-                a21 += ex * gz
-                a22 += ez * gz
-                b0 += rho_b * w
-                b1 += rho_b * gx
-                b2 += rho_b * gz
-                # b's density carried to a's height: rho_b - (rho^H_b - rho^H_a)
-                b3 += (rho_b - hydrostatic_density_difference(rho_ref, g, b_tait, gamma,
-                                                              S[Z, a] - S[Z, b])) * w
+            for seg in range(segments):
+                first, last, shift = row_segment(cstart, prm, ix, jz, reach, seg)
+                for b in range(first, last):
+                    if S[KIND, b] != FLUID:
+                        continue
+                    dx = xg - S[X, b] + shift
+                    dz = zg - S[Z, b]
+                    r2 = dx * dx + dz * dz
+                    if r2 >= support2:
+                        continue
+                    r = math.sqrt(r2)
+                    q = r / h
+                    v = S[MASS, b] / S[RHO, b]
+                    w = kernel_w(q, sigma, code) * v
+                    f = kernel_grad_factor(q, r, h, sigma, code) * v
+                    gx, gz = f * dx, f * dz  # V_b grad_g W(r_g - r_b)
+                    ex, ez = -dx, -dz  # r_b - r_g
+                    rho_b = S[RHO, b]
+                    a00 += w
+                    a01 += ex * w
+                    a02 += ez * w
+                    a10 += gx
+                    a11 += ex * gx
+                    a12 += ez * gx
+                    a20 += gz
+                    a21 += ex * gz
+                    a22 += ez * gz
+                    b0 += rho_b * w
+                    b1 += rho_b * gx
+                    b2 += rho_b * gz
+                    # b's density carried to a's height: rho_b - (rho^H_b - rho^H_a)
+                    b3 += (rho_b - hydrostatic_density_difference(rho_ref, g, b_tait, gamma,
+                                                                  S[Z, a] - S[Z, b])) * w
         shepard = b3 / a00 if a00 > 0.0 else rho_ref
         # never below the atmosphere's: a wall does not pull on the water
         S[RHO, a] = max(ghost_extrapolation(a00, a01, a02, a10, a11, a12, a20, a21, a22,

@@ -11,6 +11,7 @@ from .jit import serial
 from .params import (
     OUT_OF_RANGE,
     OUT_OF_RANGE_RETIRE,
+    PERIOD,
     RHO_HI,
     RHO_LO,
     RHO_REF,
@@ -40,6 +41,8 @@ def retire_out_of_range(S, n, prm, t, record, count):
     `record` (count[0] grows), and the status stays OK.
     """
     xmin, xmax, zmin, zmax = prm[XMIN], prm[XMAX], prm[ZMIN], prm[ZMAX]
+    if prm[PERIOD] > 0.0:  # periodic in x: no end to leave by
+        xmin, xmax = -math.inf, math.inf
     rho_ref, lo, hi = prm[RHO_REF], prm[RHO_LO], prm[RHO_HI]
     retire = int(prm[OUT_OF_RANGE]) == OUT_OF_RANGE_RETIRE
     status, bad, left = OK, -1, 0

@@ -5,11 +5,16 @@ row by row: c = iz * ncx + ix. After `sort_by_cell`, the particles of cell c are
 index range cstart[c] .. cstart[c + 1] - 1, so the cells ix-reach..ix+reach of one row are one
 range too: a neighbour search visits 2 reach + 1 ranges.
 Retired particles go to a last, virtual cell (index ncx * ncz) that nobody searches.
+
+Periodic in x (PERIOD > 0, `geometry.periodic: x`), the grid spans exactly one period, and the
+cells past one end of a row are those at the other end, their particles seen a period away: a
+search visits up to three ranges a row (`row_segment`), and `bin_particles` brings a particle
+that left the period back in at the other end as it bins it.
 """
 
 from .jit import kernel, parallel, prange, serial
-from .params import CELL, NCX, NCZ, XMIN, ZMIN
-from .state import KIND, N_CARRIED, RETIRED, X, Z
+from .params import CELL, NCX, NCZ, PERIOD, XMIN, ZMIN
+from .state import FLUID, KIND, N_CARRIED, RETIRED, X, Z
 
 
 @kernel
@@ -33,16 +38,63 @@ def row_span(cstart, prm, ix, jz, reach):
     return cstart[row + max(ix - reach, 0)], cstart[row + min(ix + reach, ncx - 1) + 1]
 
 
+@kernel
+def row_segments(prm):
+    """How many ranges a search visits per cell row: 1, or 3 periodic in x."""
+    return 3 if prm[PERIOD] > 0.0 else 1
+
+
+@kernel
+def row_segment(cstart, prm, ix, jz, reach, seg):
+    """Range `seg` of the cells ix - reach .. ix + reach in cell row jz, and the shift to add to
+    x_a - x_b for its particles: 0, those within the grid; 1 and 2 (periodic in x), those past
+    its left end (the row's last cells, a period to the left: + PERIOD) and past its right end
+    (its first cells, a period to the right: - PERIOD). Empty off the grid or past no end."""
+    ncx = int(prm[NCX])
+    if jz < 0 or jz >= int(prm[NCZ]):
+        return 0, 0, 0.0
+    row = jz * ncx
+    if seg == 0:
+        return (cstart[row + max(ix - reach, 0)], cstart[row + min(ix + reach, ncx - 1) + 1],
+                0.0)
+    if seg == 1:
+        if ix - reach >= 0:
+            return 0, 0, 0.0
+        return cstart[row + ncx + ix - reach], cstart[row + ncx], prm[PERIOD]
+    if ix + reach <= ncx - 1:
+        return 0, 0, 0.0
+    return cstart[row], cstart[row + ix + reach - ncx + 1], -prm[PERIOD]
+
+
+@kernel
+def wrapped_x(x, prm):
+    """x brought into the period [XMIN, XMIN + PERIOD) (periodic in x; else x as it is)."""
+    period = prm[PERIOD]
+    if period <= 0.0:
+        return x
+    if x < prm[XMIN]:  # one period at most is crossed in a step; a far point wraps in whole
+        return x + period if x + period >= prm[XMIN] else prm[XMIN] + (x - prm[XMIN]) % period
+    if x >= prm[XMIN] + period:
+        return x - period if x - period < prm[XMIN] + period else (
+            prm[XMIN] + (x - prm[XMIN]) % period)
+    return x
+
+
 @serial
 def bin_particles(S, n, prm, cell_of, cursor, cstart, order):
-    """Counting sort: order[k] is the k-th particle by cell; cstart holds the cell ranges."""
+    """Counting sort: order[k] is the k-th particle by cell; cstart holds the cell ranges.
+    Periodic in x, a fluid particle that crossed an end of the period comes in at the other
+    end first (its cell is where it is now)."""
     ncx = int(prm[NCX])
     ncells = ncx * int(prm[NCZ])
+    periodic = prm[PERIOD] > 0.0
     cursor[:] = 0
     for i in range(n):
         if S[KIND, i] == RETIRED:
             c = ncells
         else:
+            if periodic and S[KIND, i] == FLUID:
+                S[X, i] = wrapped_x(S[X, i], prm)
             ix, iz = cell_coords(S[X, i], S[Z, i], prm)
             c = iz * ncx + ix
         cell_of[i] = c

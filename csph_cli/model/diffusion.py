@@ -6,7 +6,7 @@ factor F (grad_a W = F r_ab, r_ab = r_a - r_b), so r_ab . grad_a W = F r^2.
 
 import math
 
-from .cells import cell_coords, row_span
+from .cells import cell_coords, row_segment, row_segments
 from .jit import kernel, parallel, prange
 from .kernel import kernel_grad_factor
 from .params import CELL_REACH, KERNEL, SIGMA_K, H
@@ -59,6 +59,7 @@ def renormalised_density_gradient(S, n, prm, cstart):
     also where the support is truncated; rows GRX, GRZ (Antuono et al. 2012)."""
     h, sigma, code = prm[H], prm[SIGMA_K], int(prm[KERNEL])
     reach = int(prm[CELL_REACH])
+    segments = row_segments(prm)
     support2 = 4.0 * h * h
     for a in prange(n):
         S[GRX, a] = 0.0
@@ -70,24 +71,25 @@ def renormalised_density_gradient(S, n, prm, cstart):
         mxx = mxz = mzx = mzz = 0.0
         ix, iz = cell_coords(xa, za, prm)
         for jz in range(iz - reach, iz + reach + 1):
-            first, last = row_span(cstart, prm, ix, jz, reach)
-            for b in range(first, last):
-                if b == a or S[KIND, b] != FLUID:
-                    continue
-                dx = xa - S[X, b]
-                dz = za - S[Z, b]
-                r2 = dx * dx + dz * dz
-                if r2 >= support2:
-                    continue
-                r = math.sqrt(r2)
-                f = kernel_grad_factor(r / h, r, h, sigma, code) * S[MASS, b] / S[RHO, b]
-                # V_b grad_a W = f (dx, dz); (r_b - r_a) = -(dx, dz)
-                gx += (S[RHO, b] - rho_a) * f * dx
-                gz += (S[RHO, b] - rho_a) * f * dz
-                mxx -= dx * f * dx
-                mxz -= dx * f * dz
-                mzx -= dz * f * dx
-                mzz -= dz * f * dz
+            for seg in range(segments):
+                first, last, shift = row_segment(cstart, prm, ix, jz, reach, seg)
+                for b in range(first, last):
+                    if b == a or S[KIND, b] != FLUID:
+                        continue
+                    dx = xa - S[X, b] + shift
+                    dz = za - S[Z, b]
+                    r2 = dx * dx + dz * dz
+                    if r2 >= support2:
+                        continue
+                    r = math.sqrt(r2)
+                    f = kernel_grad_factor(r / h, r, h, sigma, code) * S[MASS, b] / S[RHO, b]
+                    # V_b grad_a W = f (dx, dz); (r_b - r_a) = -(dx, dz)
+                    gx += (S[RHO, b] - rho_a) * f * dx
+                    gz += (S[RHO, b] - rho_a) * f * dz
+                    mxx -= dx * f * dx
+                    mxz -= dx * f * dz
+                    mzx -= dz * f * dx
+                    mzz -= dz * f * dz
         det = mxx * mzz - mxz * mzx
         if abs(det) < 1e-3:  # too few neighbours to renormalise (a lone drop): plain gradient
             S[GRX, a], S[GRZ, a] = gx, gz

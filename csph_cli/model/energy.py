@@ -3,7 +3,7 @@ energy (the Lennard-Jones springs, or the dynamic boundary particles' own elasti
 
 import math
 
-from .cells import cell_coords, row_span
+from .cells import cell_coords, row_segment, row_segments
 from .jit import parallel, prange
 from .params import (
     B_TAIT,
@@ -46,6 +46,7 @@ def energies(S, prm, cstart):
     guard_r0 = prm[GUARD_R0]  # the contact guard, set only where mDBC particles exist
     guard = guard_r0 > 0.0
     reach = int(prm[CELL_REACH])
+    segments = row_segments(prm)
     scale = b / (rho0 ** gamma * (gamma - 1.0))
     kinetic = 0.0
     potential = 0.0
@@ -74,16 +75,17 @@ def energies(S, prm, cstart):
         ix, iz = cell_coords(S[X, a], S[Z, a], prm)
         spring = 0.0
         for jz in range(iz - reach, iz + reach + 1):
-            first, last = row_span(cstart, prm, ix, jz, reach)
-            for j in range(first, last):
-                kind_j = S[KIND, j]
-                if kind_j != FIXED and kind_j != PADDLE:
-                    continue
-                if not springs and not (mdbc_walls or kind_j == PADDLE):
-                    continue
-                r = math.hypot(S[X, a] - S[X, j], S[Z, a] - S[Z, j])
-                if r < radius:
-                    q = radius / r
-                    spring += d_lj * ((q ** n1 - 1.0) / n1 - (q ** n2 - 1.0) / n2)
+            for seg in range(segments):
+                first, last, shift = row_segment(cstart, prm, ix, jz, reach, seg)
+                for j in range(first, last):
+                    kind_j = S[KIND, j]
+                    if kind_j != FIXED and kind_j != PADDLE:
+                        continue
+                    if not springs and not (mdbc_walls or kind_j == PADDLE):
+                        continue
+                    r = math.hypot(S[X, a] - S[X, j] + shift, S[Z, a] - S[Z, j])
+                    if r < radius:
+                        q = radius / r
+                        spring += d_lj * ((q ** n1 - 1.0) / n1 - (q ** n2 - 1.0) / n2)
         wall += m * spring
     return kinetic, potential, elastic, wall

@@ -6,7 +6,7 @@ where a case has such a gauge."""
 import math
 
 from .boundary_mdbc import contact_guard_factor, pressure_term_against_mdbc
-from .cells import cell_coords, row_span
+from .cells import cell_coords, row_segment, row_segments
 from .jit import parallel, prange
 from .kernel import kernel_grad_factor
 from .params import (
@@ -57,6 +57,7 @@ def boundary_reactions(S, n, prm, cstart, wanted, out):
     laminar = int(prm[VISCOSITY]) == VISCOSITY_LAMINAR
     nu, wall_visc = prm[NU], prm[WALL_VISCOSITY]
     reach = int(prm[CELL_REACH])
+    segments = row_segments(prm)
     support2 = 4.0 * h * h
     for b in prange(n):
         kind_b = S[KIND, b]
@@ -74,47 +75,48 @@ def boundary_reactions(S, n, prm, cstart, wanted, out):
         fz = 0.0
         ix, iz = cell_coords(xb, zb, prm)
         for jz in range(iz - reach, iz + reach + 1):
-            first, last = row_span(cstart, prm, ix, jz, reach)
-            for a in range(first, last):
-                if S[KIND, a] != FLUID:
-                    continue
-                dx = S[X, a] - xb  # r_ab = r_a - r_b, as in the fluid's gather
-                dz = S[Z, a] - zb
-                r2 = dx * dx + dz * dz
-                if r2 >= support2:
-                    continue
-                m_a = S[MASS, a]
-                if lj:
-                    f = lennard_jones_factor(r2, r0, lj_d, n1, n2)
-                    fx -= m_a * f * dx
-                    fz -= m_a * f * dz
-                    continue
-                if guarded and r2 < guard2:
-                    f = contact_guard_factor(r2, (S[U, a] - ub) * dx + (S[W, a] - wb) * dz,
-                                             guard_r0, lj_d, n1, n2, c_ref)
-                    fx -= m_a * f * dx
-                    fz -= m_a * f * dz
-                r = math.sqrt(r2)
-                grad_f = kernel_grad_factor(r / h, r, h, sigma, code)
-                rho_a = S[RHO, a]
-                du = S[U, a] - ub
-                dw = S[W, a] - wb
-                inv_r2e = 1.0 / (r2 + eta2)
-                pr2_a = S[P, a] / (rho_a * rho_a)
-                if mdbc_b:  # as the fluid's gather
-                    pr2_a = pressure_term_against_mdbc(pr2_a, dx, dz, S[NX, b], S[NZ, b])
-                if laminar:
-                    s = momentum_pair(S[MASS, b], pr2_a, pr2_b, 0.0, grad_f)
-                    sv = laminar_viscosity(S[MASS, b], nu, rho_a, rho_b, grad_f, r2, inv_r2e)
-                    fx -= m_a * (s * dx + sv * du)
-                    fz -= m_a * (s * dz + sv * dw)
-                else:
-                    pi_ab = wall_visc * artificial_viscosity_pair(
-                        du * dx + dw * dz, inv_r2e, h, rho_a, rho_b, S[C, a], S[C, b], alpha,
-                        beta)
-                    s = momentum_pair(S[MASS, b], pr2_a, pr2_b, pi_ab, grad_f)
-                    fx -= m_a * s * dx
-                    fz -= m_a * s * dz
+            for seg in range(segments):
+                first, last, shift = row_segment(cstart, prm, ix, jz, reach, seg)
+                for a in range(first, last):
+                    if S[KIND, a] != FLUID:
+                        continue
+                    dx = S[X, a] - xb - shift  # r_ab = r_a - r_b, as in the fluid's gather
+                    dz = S[Z, a] - zb
+                    r2 = dx * dx + dz * dz
+                    if r2 >= support2:
+                        continue
+                    m_a = S[MASS, a]
+                    if lj:
+                        f = lennard_jones_factor(r2, r0, lj_d, n1, n2)
+                        fx -= m_a * f * dx
+                        fz -= m_a * f * dz
+                        continue
+                    if guarded and r2 < guard2:
+                        f = contact_guard_factor(r2, (S[U, a] - ub) * dx + (S[W, a] - wb) * dz,
+                                                 guard_r0, lj_d, n1, n2, c_ref)
+                        fx -= m_a * f * dx
+                        fz -= m_a * f * dz
+                    r = math.sqrt(r2)
+                    grad_f = kernel_grad_factor(r / h, r, h, sigma, code)
+                    rho_a = S[RHO, a]
+                    du = S[U, a] - ub
+                    dw = S[W, a] - wb
+                    inv_r2e = 1.0 / (r2 + eta2)
+                    pr2_a = S[P, a] / (rho_a * rho_a)
+                    if mdbc_b:  # as the fluid's gather
+                        pr2_a = pressure_term_against_mdbc(pr2_a, dx, dz, S[NX, b], S[NZ, b])
+                    if laminar:
+                        s = momentum_pair(S[MASS, b], pr2_a, pr2_b, 0.0, grad_f)
+                        sv = laminar_viscosity(S[MASS, b], nu, rho_a, rho_b, grad_f, r2, inv_r2e)
+                        fx -= m_a * (s * dx + sv * du)
+                        fz -= m_a * (s * dz + sv * dw)
+                    else:
+                        pi_ab = wall_visc * artificial_viscosity_pair(
+                            du * dx + dw * dz, inv_r2e, h, rho_a, rho_b, S[C, a], S[C, b], alpha,
+                            beta)
+                        s = momentum_pair(S[MASS, b], pr2_a, pr2_b, pi_ab, grad_f)
+                        fx -= m_a * s * dx
+                        fz -= m_a * s * dz
         out[0, ib] = fx
         out[1, ib] = fz
         out[2, ib] = xb

@@ -13,6 +13,7 @@ from .cells import bin_particles, permute_carried
 from .damping import damp_velocity
 from .diffusion import renormalised_density_gradient
 from .eos import equation_of_state_all
+from .forcing import body_force_now
 from .jit import serial
 from .paddle import move_paddle
 from .params import (
@@ -94,6 +95,7 @@ def advance_modern(S, S2, prm, pst, cstart, cell_of, cursor, order, t, t_stop, s
         S, S2 = S2, S
         swapped = not swapped
         prepare_rates(S, n, prm, cstart)
+        body_force_now(prm, t)
         compute_rates_modern(S, n, prm, cstart)
     while t < t_stop and taken < max_steps:
         bin_particles(S, n, prm, cell_of, cursor, cstart, order)
@@ -108,6 +110,7 @@ def advance_modern(S, S2, prm, pst, cstart, cell_of, cursor, order, t, t_stop, s
             finish_densities(S, n, prm)
         if not pec:  # PEC predicts with the rates of the step before
             prepare_rates(S, n, prm, cstart)
+            body_force_now(prm, t)
             compute_rates_modern(S, n, prm, cstart)
         dt = time_step(S, n, prm)
         dt_smallest = min(dt_smallest, dt)
@@ -126,6 +129,7 @@ def advance_modern(S, S2, prm, pst, cstart, cell_of, cursor, order, t, t_stop, s
             move_paddle(S, n, prm, pst, t + 0.5 * dt)
         finish_densities(S, n, prm)
         prepare_rates(S, n, prm, cstart)
+        body_force_now(prm, t + 0.5 * dt)
         compute_rates_modern(S, n, prm, cstart)
         if has_paddle:
             work += dt * paddle_power(S, n)

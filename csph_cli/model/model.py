@@ -147,7 +147,9 @@ class Model:
     """State arrays plus everything the compiled loop needs; no files, no terminal."""
 
     def __init__(self, fluid_x, fluid_z, fluid_surface, fixed, paddle_xz, box, physics: Physics,
-                 paddle: Paddle | None = None, normals=None, wall_distance=None):
+                 paddle: Paddle | None = None, normals=None, wall_distance=None,
+                 period: tuple[float, float] | None = None,
+                 forcing: tuple[float, float] | None = None):
         self.physics = ph = physics
         self.paddle = paddle
         nf, nb, npd = fluid_x.size, fixed.shape[0], paddle_xz.shape[0]
@@ -181,6 +183,16 @@ class Model:
         xmin, xmax, zmin, zmax = swept_box(box, paddle, top_z)
         cell = 2.0 * ph.h / ph.cell_reach
         ncx = max(1, math.ceil((xmax - xmin) / cell))
+        if period is not None:
+            # periodic in x from period[0] over period[1]: the grid is the period, in whole
+            # cells of at least 2h / reach, and wide enough that no cell is its own neighbour
+            xmin, length = period
+            ncx = math.floor(length / cell * (1.0 + 1e-12))
+            if ncx < 2 * ph.cell_reach + 1:
+                raise ValueError(f"a period of {length:g} m holds {ncx} cells of {cell:g} m; "
+                                 f"at least {2 * ph.cell_reach + 1} are needed (2 h "
+                                 f"= {2 * ph.h:g} m)")
+            cell, xmax = length / ncx, xmin + length
         ncz = max(1, math.ceil((zmax - zmin) / cell))
         run = ingredients.Run(spacing=ph.spacing, rho_ref=ph.rho_ref,
                               g_depth=ph.gravity * (ph.depth + ph.wave_height),
@@ -191,6 +203,10 @@ class Model:
             r2_softening=0.01 * ph.h ** 2, lj_r0=ph.spacing, gx=0.0, gz=-ph.gravity, cell=cell,
             xmin=xmin, zmin=zmin, ncx=ncx, ncz=ncz, xmax=xmax, zmax=zmax,
             dt_min=1e-3 * ph.dt_acoustic, cell_reach=ph.cell_reach, pad_dir=1.0,
+            period=period[1] if period is not None else 0.0,
+            # forcing: (amplitude, omega) of the horizontal body force (forcing.py)
+            force_amp=forcing[0] if forcing is not None else 0.0,
+            force_omega=forcing[1] if forcing is not None else 0.0,
             **ingredients.parameter_values(ph.sph, run))
         if paddle is not None:
             self.prm[pm.PAD_TYPE] = pm.PADDLE_FLAP if paddle.kind == "flap" else pm.PADDLE_PISTON

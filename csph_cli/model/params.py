@@ -2,12 +2,13 @@
 
 Names are the integer indices below; `pack` builds the array from keyword values so that the
 numba code never sees a Python object. The first indices are the run's own constants (its
-spacing, box, gravity, paddle motion, absorber and damping zone); the rest, and the codes of
-every choice (BOUNDARY_MDBC, KERNEL_WENDLAND, ...), come from the ingredient table
-(csph_cli/ingredients.py), which says what fills each. All are constants of the run (the
-relaxed start sets the damping zone's for its own span); what changes from step to step, the
-active absorber's correction and filter, is the paddle's state, an array of its own
-(paddle_state.py).
+spacing, box, gravity, paddle motion, absorber, damping zone and, periodic in x, the period);
+the rest, and the codes of every choice (BOUNDARY_MDBC, KERNEL_WENDLAND, ...), come from the
+ingredient table (csph_cli/ingredients.py), which says what fills each. All are constants of
+the run but two: the relaxed start sets the damping zone's for its own span, and under
+`forcing` the loop sets GX, the horizontal body force, before each rate evaluation. What
+changes from step to step, the active absorber's correction and filter, is the paddle's
+state, an array of its own (paddle_state.py).
 """
 
 import numpy as np
@@ -18,7 +19,7 @@ from ..ingredients import choice_codes, parameter_names
  XMIN, ZMIN, NCX, NCZ, XMAX, ZMAX, DT_MIN,
  PAD_TYPE, PAD_X, PAD_HZ, PAD_ARM, PAD_AMP, PAD_OMEGA, PAD_RAMP, PAD_DIR,
  ABS_GAIN, ABS_OFFSET, ABS_DELAY, ABS_COS, ABS_Q, ABS_TAU, ABS_LIMIT, ABS_SWL, ABS_SCAN_FROM,
- DAMP_A, DAMP_B, DAMP_RATE) = range(39)
+ DAMP_A, DAMP_B, DAMP_RATE, PERIOD, FORCE_AMP, FORCE_OMEGA) = range(42)
 RUN_NAMES = tuple(name for name, value in sorted(
     ((k, v) for k, v in globals().items() if k.isupper() and isinstance(v, int)),
     key=lambda kv: kv[1]))

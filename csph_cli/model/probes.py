@@ -6,7 +6,7 @@ import math
 import numpy as np
 
 from .boundary_mdbc import ghost_extrapolation
-from .cells import cell_coords, row_span
+from .cells import cell_coords, row_segment, row_segments, wrapped_x
 from .jit import parallel, prange, serial
 from .kernel import cubic_grad_factor, cubic_w
 from .params import BOUNDARY, BOUNDARY_LENNARD_JONES, CELL_REACH, SIGMA, H
@@ -22,45 +22,48 @@ def interpolate_at(S, prm, cstart, xp, zp):
     averages."""
     h, sigma = prm[H], prm[SIGMA]
     reach = int(prm[CELL_REACH])
+    segments = row_segments(prm)
     support2 = 4.0 * h * h
     a00 = a01 = a02 = a10 = a11 = a12 = a20 = a21 = a22 = 0.0
     bu0 = bu1 = bu2 = bw0 = bw1 = bw2 = bp0 = bp1 = bp2 = 0.0
+    xp = wrapped_x(xp, prm)
     ix, iz = cell_coords(xp, zp, prm)
     for jz in range(iz - reach, iz + reach + 1):
-        first, last = row_span(cstart, prm, ix, jz, reach)
-        for b in range(first, last):
-            if S[KIND, b] != FLUID:
-                continue
-            dx = xp - S[X, b]
-            dz = zp - S[Z, b]
-            r2 = dx * dx + dz * dz
-            if r2 >= support2:
-                continue
-            r = math.sqrt(r2)
-            v = S[MASS, b] / S[RHO, b]
-            w = v * cubic_w(r / h, sigma)
-            f = v * cubic_grad_factor(r / h, r, h, sigma)
-            gx, gz = f * dx, f * dz
-            ex, ez = -dx, -dz
-            a00 += w
-            a01 += ex * w
-            a02 += ez * w
-            a10 += gx
-            a11 += ex * gx
-            a12 += ez * gx
-            a20 += gz
-            a21 += ex * gz
-            a22 += ez * gz
-            u_b, w_b, p_b = S[U, b], S[W, b], S[P, b]
-            bu0 += u_b * w
-            bu1 += u_b * gx
-            bu2 += u_b * gz
-            bw0 += w_b * w
-            bw1 += w_b * gx
-            bw2 += w_b * gz
-            bp0 += p_b * w
-            bp1 += p_b * gx
-            bp2 += p_b * gz
+        for seg in range(segments):
+            first, last, shift = row_segment(cstart, prm, ix, jz, reach, seg)
+            for b in range(first, last):
+                if S[KIND, b] != FLUID:
+                    continue
+                dx = xp - S[X, b] + shift
+                dz = zp - S[Z, b]
+                r2 = dx * dx + dz * dz
+                if r2 >= support2:
+                    continue
+                r = math.sqrt(r2)
+                v = S[MASS, b] / S[RHO, b]
+                w = v * cubic_w(r / h, sigma)
+                f = v * cubic_grad_factor(r / h, r, h, sigma)
+                gx, gz = f * dx, f * dz
+                ex, ez = -dx, -dz
+                a00 += w
+                a01 += ex * w
+                a02 += ez * w
+                a10 += gx
+                a11 += ex * gx
+                a12 += ez * gx
+                a20 += gz
+                a21 += ex * gz
+                a22 += ez * gz
+                u_b, w_b, p_b = S[U, b], S[W, b], S[P, b]
+                bu0 += u_b * w
+                bu1 += u_b * gx
+                bu2 += u_b * gz
+                bw0 += w_b * w
+                bw1 += w_b * gx
+                bw2 += w_b * gz
+                bp0 += p_b * w
+                bp1 += p_b * gx
+                bp2 += p_b * gz
     if a00 <= 0.0:
         return math.nan, math.nan, math.nan
     if int(prm[BOUNDARY]) == BOUNDARY_LENNARD_JONES:
@@ -84,26 +87,29 @@ def wet_fraction(S, prm, cstart, xp, zp):
     corrected values."""
     h, sigma = prm[H], prm[SIGMA]
     reach = int(prm[CELL_REACH])
+    segments = row_segments(prm)
     support2 = 4.0 * h * h
     fluid = 0.0
     wall = 0.0
+    xp = wrapped_x(xp, prm)
     ix, iz = cell_coords(xp, zp, prm)
     for jz in range(iz - reach, iz + reach + 1):
-        first, last = row_span(cstart, prm, ix, jz, reach)
-        for b in range(first, last):
-            kind = S[KIND, b]
-            if kind == RETIRED:
-                continue
-            dx = xp - S[X, b]
-            dz = zp - S[Z, b]
-            r2 = dx * dx + dz * dz
-            if r2 >= support2:
-                continue
-            w = S[MASS, b] / S[RHO, b] * cubic_w(math.sqrt(r2) / h, sigma)
-            if kind == FLUID:
-                fluid += w
-            else:
-                wall += w
+        for seg in range(segments):
+            first, last, shift = row_segment(cstart, prm, ix, jz, reach, seg)
+            for b in range(first, last):
+                kind = S[KIND, b]
+                if kind == RETIRED:
+                    continue
+                dx = xp - S[X, b] + shift
+                dz = zp - S[Z, b]
+                r2 = dx * dx + dz * dz
+                if r2 >= support2:
+                    continue
+                w = S[MASS, b] / S[RHO, b] * cubic_w(math.sqrt(r2) / h, sigma)
+                if kind == FLUID:
+                    fluid += w
+                else:
+                    wall += w
     if int(prm[BOUNDARY]) == BOUNDARY_LENNARD_JONES:
         return fluid
     return fluid / max(1.0 - wall, 0.2)  # a point inside the solid has no fluid share to find

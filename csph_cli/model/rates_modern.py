@@ -10,7 +10,7 @@ divisions dominate the cost of a pair."""
 import math
 
 from .boundary_mdbc import contact_guard_factor, pressure_term_against_mdbc
-from .cells import cell_coords, row_span
+from .cells import cell_coords, row_segment, row_segments
 from .diffusion import (
     antuono_diffusion,
     diffusion_factor,
@@ -116,6 +116,7 @@ def compute_rates_modern(S, n, prm, cstart):
     rho_ref, b_tait, gamma, g = prm[RHO_REF], prm[B_TAIT], prm[GAMMA], -prm[GZ]
     shifting = prm[SHIFT_A] > 0.0
     reach = int(prm[CELL_REACH])
+    segments = row_segments(prm)
     support2 = 4.0 * h * h
     for a in prange(n):
         kind_a = S[KIND, a]
@@ -130,19 +131,20 @@ def compute_rates_modern(S, n, prm, cstart):
             drho = 0.0
             if dbc and not mdbc and not (paddle_mdbc and kind_a == PADDLE):
                 for jz in range(iz - reach, iz + reach + 1):
-                    first, last = row_span(cstart, prm, ix, jz, reach)
-                    for b in range(first, last):
-                        if S[KIND, b] != FLUID:
-                            continue
-                        dx = xa - S[X, b]
-                        dz = za - S[Z, b]
-                        r2 = dx * dx + dz * dz
-                        if r2 >= support2:
-                            continue
-                        r = math.sqrt(r2)
-                        grad_f = kernel_grad_factor(r / h, r, h, sigma, code)
-                        drho += continuity_term(S[MASS, b], grad_f, ua - S[U, b], wa - S[W, b],
-                                                dx, dz)
+                    for seg in range(segments):
+                        first, last, shift = row_segment(cstart, prm, ix, jz, reach, seg)
+                        for b in range(first, last):
+                            if S[KIND, b] != FLUID:
+                                continue
+                            dx = xa - S[X, b] + shift
+                            dz = za - S[Z, b]
+                            r2 = dx * dx + dz * dz
+                            if r2 >= support2:
+                                continue
+                            r = math.sqrt(r2)
+                            grad_f = kernel_grad_factor(r / h, r, h, sigma, code)
+                            drho += continuity_term(S[MASS, b], grad_f, ua - S[U, b], wa - S[W, b],
+                                                    dx, dz)
             S[DRHO, a] = drho
             continue
         drho = 0.0
@@ -158,80 +160,81 @@ def compute_rates_modern(S, n, prm, cstart):
         gra_x, gra_z = S[GRX, a], S[GRZ, a]
         pr2_a = S[PR2, a]
         for jz in range(iz - reach, iz + reach + 1):
-            first, last = row_span(cstart, prm, ix, jz, reach)
-            for b in range(first, last):
-                dx = xa - S[X, b]
-                dz = za - S[Z, b]
-                r2 = dx * dx + dz * dz
-                if r2 >= support2 or b == a:
-                    continue
-                kind_b = S[KIND, b]
-                if kind_b == RETIRED:
-                    continue
-                if kind_b != FLUID and lj:
-                    f = lennard_jones_factor(r2, r0, lj_d, n1, n2)
-                    ax += f * dx
-                    az += f * dz
-                    if kind_b == PADDLE:
-                        power += f * (dx * S[U, b] + dz * S[W, b])
-                    continue
-                mdbc_b = kind_b != FLUID and (mdbc or (paddle_mdbc and kind_b == PADDLE))
-                pr2_ab = pr2_a
-                if mdbc_b:
-                    pr2_ab = pressure_term_against_mdbc(pr2_a, dx, dz, S[NX, b], S[NZ, b])
-                if guard and mdbc_b and r2 < guard2:
-                    f = contact_guard_factor(r2, (ua - S[U, b]) * dx + (wa - S[W, b]) * dz,
-                                             guard_r0, lj_d, n1, n2, c_ref)
-                    ax += f * dx
-                    az += f * dz
-                    if kind_b == PADDLE:
-                        power += f * (dx * S[U, b] + dz * S[W, b])
-                r = math.sqrt(r2)
-                q = r / h
-                grad_f = kernel_grad_factor(q, r, h, sigma, code)
-                m_b, rho_b, v_b = S[MASS, b], S[RHO, b], S[VOL, b]
-                du = ua - S[U, b]
-                dw = wa - S[W, b]
-                vdotr = du * dx + dw * dz
-                inv_r2e = 1.0 / (r2 + eta2)
-                drho += continuity_term(m_b, grad_f, du, dw, dx, dz)
-                if kind_b == FLUID and diffusion > 0:
-                    factor = diffusion_factor(delta_hc, v_b, grad_f, r2, inv_r2e)
-                    if diffusion == DIFFUSION_FOURTAKAS:
-                        drho += fourtakas_diffusion(factor, rho_a, rho_b,
-                                                    hydrostatic_density_difference(
-                                                        rho_ref, g, b_tait, gamma, dz))
-                    elif diffusion == DIFFUSION_ANTUONO:
-                        gsum = (gra_x + S[GRX, b]) * dx + (gra_z + S[GRZ, b]) * dz
-                        drho += antuono_diffusion(factor, rho_a, rho_b, gsum)
+            for seg in range(segments):
+                first, last, shift = row_segment(cstart, prm, ix, jz, reach, seg)
+                for b in range(first, last):
+                    dx = xa - S[X, b] + shift
+                    dz = za - S[Z, b]
+                    r2 = dx * dx + dz * dz
+                    if r2 >= support2 or b == a:
+                        continue
+                    kind_b = S[KIND, b]
+                    if kind_b == RETIRED:
+                        continue
+                    if kind_b != FLUID and lj:
+                        f = lennard_jones_factor(r2, r0, lj_d, n1, n2)
+                        ax += f * dx
+                        az += f * dz
+                        if kind_b == PADDLE:
+                            power += f * (dx * S[U, b] + dz * S[W, b])
+                        continue
+                    mdbc_b = kind_b != FLUID and (mdbc or (paddle_mdbc and kind_b == PADDLE))
+                    pr2_ab = pr2_a
+                    if mdbc_b:
+                        pr2_ab = pressure_term_against_mdbc(pr2_a, dx, dz, S[NX, b], S[NZ, b])
+                    if guard and mdbc_b and r2 < guard2:
+                        f = contact_guard_factor(r2, (ua - S[U, b]) * dx + (wa - S[W, b]) * dz,
+                                                 guard_r0, lj_d, n1, n2, c_ref)
+                        ax += f * dx
+                        az += f * dz
+                        if kind_b == PADDLE:
+                            power += f * (dx * S[U, b] + dz * S[W, b])
+                    r = math.sqrt(r2)
+                    q = r / h
+                    grad_f = kernel_grad_factor(q, r, h, sigma, code)
+                    m_b, rho_b, v_b = S[MASS, b], S[RHO, b], S[VOL, b]
+                    du = ua - S[U, b]
+                    dw = wa - S[W, b]
+                    vdotr = du * dx + dw * dz
+                    inv_r2e = 1.0 / (r2 + eta2)
+                    drho += continuity_term(m_b, grad_f, du, dw, dx, dz)
+                    if kind_b == FLUID and diffusion > 0:
+                        factor = diffusion_factor(delta_hc, v_b, grad_f, r2, inv_r2e)
+                        if diffusion == DIFFUSION_FOURTAKAS:
+                            drho += fourtakas_diffusion(factor, rho_a, rho_b,
+                                                        hydrostatic_density_difference(
+                                                            rho_ref, g, b_tait, gamma, dz))
+                        elif diffusion == DIFFUSION_ANTUONO:
+                            gsum = (gra_x + S[GRX, b]) * dx + (gra_z + S[GRZ, b]) * dz
+                            drho += antuono_diffusion(factor, rho_a, rho_b, gsum)
+                        else:
+                            drho += molteni_diffusion(factor, rho_a, rho_b)
+                    if laminar:
+                        s = momentum_pair(m_b, pr2_ab, S[PR2, b], 0.0, grad_f)
+                        sv = laminar_viscosity(m_b, nu, rho_a, rho_b, grad_f, r2, inv_r2e)
+                        fx = s * dx + sv * du
+                        fz = s * dz + sv * dw
                     else:
-                        drho += molteni_diffusion(factor, rho_a, rho_b)
-                if laminar:
-                    s = momentum_pair(m_b, pr2_ab, S[PR2, b], 0.0, grad_f)
-                    sv = laminar_viscosity(m_b, nu, rho_a, rho_b, grad_f, r2, inv_r2e)
-                    fx = s * dx + sv * du
-                    fz = s * dz + sv * dw
-                else:
-                    pi_ab = artificial_viscosity_pair(vdotr, inv_r2e, h, rho_a, rho_b, c_a,
-                                                      S[C, b], alpha, beta)
-                    if kind_b != FLUID:
-                        pi_ab *= wall_visc
-                    s = momentum_pair(m_b, pr2_ab, S[PR2, b], pi_ab, grad_f)
-                    fx = s * dx
-                    fz = s * dz
-                ax += fx
-                az += fz
-                if kind_b == PADDLE:  # power of the paddle's force on a, per unit mass
-                    power += fx * S[U, b] + fz * S[W, b]
-                if eps > 0.0 and kind_b == FLUID:
-                    w_ab = kernel_w(q, sigma, code)
-                    vx += xsph_term(m_b, 0.5 * (rho_a + rho_b), -du, w_ab)
-                    vz += xsph_term(m_b, 0.5 * (rho_a + rho_b), -dw, w_ab)
-                if shifting:
-                    cgx += v_b * grad_f * dx
-                    cgz += v_b * grad_f * dz
-                    divr -= v_b * grad_f * r2
-                vsig = max(vsig, abs(h * vdotr * inv_r2e))
+                        pi_ab = artificial_viscosity_pair(vdotr, inv_r2e, h, rho_a, rho_b, c_a,
+                                                          S[C, b], alpha, beta)
+                        if kind_b != FLUID:
+                            pi_ab *= wall_visc
+                        s = momentum_pair(m_b, pr2_ab, S[PR2, b], pi_ab, grad_f)
+                        fx = s * dx
+                        fz = s * dz
+                    ax += fx
+                    az += fz
+                    if kind_b == PADDLE:  # power of the paddle's force on a, per unit mass
+                        power += fx * S[U, b] + fz * S[W, b]
+                    if eps > 0.0 and kind_b == FLUID:
+                        w_ab = kernel_w(q, sigma, code)
+                        vx += xsph_term(m_b, 0.5 * (rho_a + rho_b), -du, w_ab)
+                        vz += xsph_term(m_b, 0.5 * (rho_a + rho_b), -dw, w_ab)
+                    if shifting:
+                        cgx += v_b * grad_f * dx
+                        cgz += v_b * grad_f * dz
+                        divr -= v_b * grad_f * r2
+                    vsig = max(vsig, abs(h * vdotr * inv_r2e))
         ax += gx
         az += gz
         S[DRHO, a] = drho

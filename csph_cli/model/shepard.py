@@ -2,7 +2,7 @@
 
 import math
 
-from .cells import cell_coords, row_span
+from .cells import cell_coords, row_segment, row_segments
 from .diffusion import hydrostatic_density_difference
 from .jit import parallel, prange
 from .kernel import cubic_w, kernel_w
@@ -19,6 +19,7 @@ def shepard_filter(S, n, prm, cstart):
     """
     h, sigma = prm[H], prm[SIGMA]
     reach = int(prm[CELL_REACH])
+    segments = row_segments(prm)
     support2 = 4.0 * h * h
     for a in prange(n):
         if S[KIND, a] != FLUID:
@@ -29,18 +30,19 @@ def shepard_filter(S, n, prm, cstart):
         den = 0.0
         ix, iz = cell_coords(xa, za, prm)
         for jz in range(iz - reach, iz + reach + 1):
-            first, last = row_span(cstart, prm, ix, jz, reach)
-            for b in range(first, last):
-                if S[KIND, b] != FLUID:
-                    continue
-                dx = xa - S[X, b]
-                dz = za - S[Z, b]
-                r2 = dx * dx + dz * dz
-                if r2 >= support2:
-                    continue
-                w_ab = cubic_w(math.sqrt(r2) / h, sigma)
-                num += S[MASS, b] * w_ab
-                den += S[MASS, b] / S[RHO, b] * w_ab
+            for seg in range(segments):
+                first, last, shift = row_segment(cstart, prm, ix, jz, reach, seg)
+                for b in range(first, last):
+                    if S[KIND, b] != FLUID:
+                        continue
+                    dx = xa - S[X, b] + shift
+                    dz = za - S[Z, b]
+                    r2 = dx * dx + dz * dz
+                    if r2 >= support2:
+                        continue
+                    w_ab = cubic_w(math.sqrt(r2) / h, sigma)
+                    num += S[MASS, b] * w_ab
+                    den += S[MASS, b] / S[RHO, b] * w_ab
         S[RHO0, a] = num / den
     for a in prange(n):
         S[RHO, a] = S[RHO0, a]
@@ -65,6 +67,7 @@ def shepard_filter_hydrostatic(S, n, prm, cstart):
     h, sigma, code = prm[H], prm[SIGMA_K], int(prm[KERNEL])
     rho_ref, b_tait, gamma, g = prm[RHO_REF], prm[B_TAIT], prm[GAMMA], -prm[GZ]
     reach = int(prm[CELL_REACH])
+    segments = row_segments(prm)
     support2 = 4.0 * h * h
     for a in prange(n):
         if S[KIND, a] != FLUID:
@@ -79,19 +82,20 @@ def shepard_filter_hydrostatic(S, n, prm, cstart):
         den = 0.0
         ix, iz = cell_coords(xa, za, prm)
         for jz in range(iz - reach, iz + reach + 1):
-            first, last = row_span(cstart, prm, ix, jz, reach)
-            for b in range(first, last):
-                if S[KIND, b] != FLUID:
-                    continue
-                dx = xa - S[X, b]
-                dz = za - S[Z, b]
-                r2 = dx * dx + dz * dz
-                if r2 >= support2:
-                    continue
-                vw = S[MASS, b] / S[RHO, b] * kernel_w(math.sqrt(r2) / h, sigma, code)
-                num += vw * (S[RHO, b] - ratio * hydrostatic_density_difference(
-                    rho_ref, g, b_a, gamma, dz))
-                den += vw
+            for seg in range(segments):
+                first, last, shift = row_segment(cstart, prm, ix, jz, reach, seg)
+                for b in range(first, last):
+                    if S[KIND, b] != FLUID:
+                        continue
+                    dx = xa - S[X, b] + shift
+                    dz = za - S[Z, b]
+                    r2 = dx * dx + dz * dz
+                    if r2 >= support2:
+                        continue
+                    vw = S[MASS, b] / S[RHO, b] * kernel_w(math.sqrt(r2) / h, sigma, code)
+                    num += vw * (S[RHO, b] - ratio * hydrostatic_density_difference(
+                        rho_ref, g, b_a, gamma, dz))
+                    den += vw
         S[RHO0, a] = num / den
     for a in prange(n):
         S[RHO, a] = S[RHO0, a]

@@ -6,6 +6,7 @@ from .absorption import absorb_step
 from .cells import bin_particles, permute_carried
 from .damping import damp_velocity
 from .eos import equation_of_state
+from .forcing import body_force_now
 from .jit import parallel, prange, serial
 from .paddle import move_paddle
 from .params import (
@@ -15,6 +16,7 @@ from .params import (
     DT_MIN,
     PAD_TYPE,
     PADDLE_NONE,
+    PERIOD,
     RHO_REF,
     RHO_TOL,
     SHEPARD_EVERY,
@@ -116,6 +118,8 @@ def retire_and_watch(S, n, prm):
     |rho / rho0 - 1| of the fluid).
     """
     xmin, xmax, zmin, zmax = prm[XMIN], prm[XMAX], prm[ZMIN], prm[ZMAX]
+    if prm[PERIOD] > 0.0:  # periodic in x: no end to leave by
+        xmin, xmax = -math.inf, math.inf
     rho_ref, tol = prm[RHO_REF], prm[RHO_TOL]
     status, bad, retired = OK, -1, 0
     largest = 0.0
@@ -168,6 +172,7 @@ def advance(S, S2, prm, pst, cstart, cell_of, cursor, order, t, t_stop, step, ma
         if shepard_every > 0 and step > 0 and step % shepard_every == 0:
             shepard_filter(S, n, prm, cstart)
             equation_of_state(S, n, prm)
+        body_force_now(prm, t)
         compute_rates(S, n, prm, cstart)
         dt = time_step(S, n, prm)
         dt_smallest = min(dt_smallest, dt)
@@ -181,6 +186,7 @@ def advance(S, S2, prm, pst, cstart, cell_of, cursor, order, t, t_stop, step, ma
         if has_paddle:
             move_paddle(S, n, prm, pst, t + 0.5 * dt)
         equation_of_state(S, n, prm)
+        body_force_now(prm, t + 0.5 * dt)
         compute_rates(S, n, prm, cstart)
         if has_paddle:  # midpoint rule, like the step itself
             work += dt * paddle_power(S, n)

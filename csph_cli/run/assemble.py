@@ -56,6 +56,12 @@ def paddle_of(case: Case, scene: Scene) -> Paddle | None:
                   direction=-1 if wm.facing == "-x" else 1, absorbing=absorber)
 
 
+def forcing_of(case: Case) -> tuple[float, float] | None:
+    """(amplitude, omega) of the case's oscillating body force, or None."""
+    f = case.forcing
+    return None if f is None else (f.amplitude, 2.0 * math.pi / f.period)
+
+
 def build_model(case: Case, scene: Scene) -> Model:
     """The Model of a case at t = 0."""
     normals = wall_distance = None
@@ -64,7 +70,7 @@ def build_model(case: Case, scene: Scene) -> Model:
         wall_distance = np.concatenate([scene.fixed_wall_distance, scene.paddle_wall_distance])
     model = Model(scene.fluid_x, scene.fluid_z, scene.fluid_surface, scene.fixed, scene.paddle,
                   scene.box, physics_of(case, scene), paddle_of(case, scene), normals,
-                  wall_distance)
+                  wall_distance, scene.period, forcing_of(case))
     zone = case.geometry.damping_zone
     if zone is not None:
         model.set_damping_zone(zone.x[0], zone.x[1], zone.rate)

@@ -140,7 +140,11 @@ class StabilityWatch(Callback):
         idx = np.flatnonzero(S[KIND] == FLUID)
         ids = S[ID, idx].astype(np.int64)
         x, z = S[X, idx], S[Z, idx]
-        bad = crosses_segments(self.prev_x[ids], self.prev_z[ids], x, z, self.segments)
+        prev_x = self.prev_x[ids]
+        period = m.prm[pm.PERIOD]
+        if period > 0.0:  # periodic in x: the short way round, not back across the period
+            prev_x = x - ((x - prev_x + 0.5 * period) % period - 0.5 * period)
+        bad = crosses_segments(prev_x, self.prev_z[ids], x, z, self.segments)
         if self.paddle is not None:
             bad |= self.paddle.behind(x, z, m.t)
         if bad.any():

@@ -59,6 +59,7 @@ class Scene:
     still_level: float  # still-water level (depth, or the top of the highest block)
     wave_height: float  # H used in c_s and D (0 without a wavemaker)
     breakwater: np.ndarray | None = None  # solid polygon corners
+    period: tuple[float, float] | None = None  # periodic in x: (start, length) of the period
     notes: list[str] = field(default_factory=list)
     wall_gauges: list[WallGauge] = field(default_factory=list)  # force and wall-pressure gauges
     # dynamic boundaries: unit normals into the fluid and distances to the wall face (mDBC)
@@ -127,9 +128,14 @@ def build_scene(case: Case) -> Scene:
         raise SceneError(f"geometry.wavemaker.x: {wm.x:g} is at or behind the breakwater toe "
                          f"({geom.breakwater.toe_x:g}); allowed: a paddle seaward of the toe")
 
+    period, seams = None, np.zeros((0, 4))
+    if geom.periodic == "x":
+        period = _period(case, xmin, xmax)
+        # the ends of the period close the flood fill, not the water: they are no walls
+        seams = np.array([[x, zmin - 10 * dx, x, zmax + z_wet + 10 * dx] for x in (xmin, xmax)])
     gap = start_gap(case.sph.boundary) * dx
     fx, fz, surf = _wet_lattice(case, segments, paddle_seg, bw_poly, dx, still,
-                                (xmin, xmax, zmin), gap)
+                                (xmin, xmax, zmin), gap, seams)
     if fx.size == 0:
         raise SceneError("fluid: no fluid particle fits inside the walls (check fluid.depth / "
                          "fluid.blocks against geometry.walls; walls must rise above the water)")
@@ -154,7 +160,8 @@ def build_scene(case: Case) -> Scene:
     wave_height = _wave_height(case, still)
     scene = Scene(spacing=dx, fluid_x=fx, fluid_z=fz, fluid_surface=surf, fixed=fixed,
                   paddle=paddle, box=box, segments=segments, leak_lines=rows, still_level=still,
-                  wave_height=wave_height, breakwater=bw_poly, **boundary_rows)
+                  wave_height=wave_height, breakwater=bw_poly, period=period,
+                  **boundary_rows)
     if case.gauges is not None and any(g.kind in WALL_GAUGES for g in case.gauges.points):
         scene.wall_gauges = resolve_wall_gauges(case, scene, _scene_error)
     return scene
@@ -208,8 +215,26 @@ def _jittered(fx, fz, surface, amplitude, cut, bw_poly, dx, gap, seed=20101):
     return np.where(ok, jx, fx), np.where(ok, jz, fz)
 
 
-def _wet_lattice(case, segments, paddle_seg, bw_poly, dx, still, lows, gap):
-    """Flood-fill the lattice from its outer ring; what the fill cannot reach is the interior."""
+def _period(case: Case, x0: float, x1: float) -> tuple[float, float]:
+    """(start, length) of a periodic flume's period: the walls' x extent, a whole number of
+    spacings (else the lattice would not repeat across the seam) and at least 5 h (else a
+    particle would meet itself through the seam)."""
+    dx, length = case.fluid.spacing, x1 - x0
+    count = length / dx
+    if abs(count - round(count)) > 1e-6:
+        raise SceneError(f"fluid.spacing: {dx:g} does not divide the period of {length:g} m "
+                         f"(geometry.walls' x extent) into whole spacings; allowed: "
+                         f"{length:g} / n for a whole n")
+    h = case.sph.h_factor * dx
+    if length < 5.0 * h - 1e-9 * dx:
+        raise SceneError(f"geometry.periodic: the period of {length:g} m is shorter than 5 h "
+                         f"({5 * h:g} m); allowed: walls at least that long")
+    return float(x0), float(length)
+
+
+def _wet_lattice(case, segments, paddle_seg, bw_poly, dx, still, lows, gap, seams):
+    """Flood-fill the lattice from its outer ring; what the fill cannot reach is the interior
+    (`seams`: lines that close the fill and nothing else, a periodic flume's ends)."""
     xmin, xmax, zmin = lows
     x0 = case.geometry.wavemaker.x if case.geometry.wavemaker is not None else xmin
     blocks = case.fluid.blocks
@@ -225,8 +250,9 @@ def _wet_lattice(case, segments, paddle_seg, bw_poly, dx, still, lows, gap):
     nx, nz = gx.shape
     cut = np.concatenate([segments, paddle_seg])
     # edges between 4-neighbours that cross a boundary line are closed
-    open_x = ~geo.crosses_segments(gx[:-1, :], gz[:-1, :], gx[1:, :], gz[1:, :], cut)
-    open_z = ~geo.crosses_segments(gx[:, :-1], gz[:, :-1], gx[:, 1:], gz[:, 1:], cut)
+    closed = np.concatenate([cut, seams])
+    open_x = ~geo.crosses_segments(gx[:-1, :], gz[:-1, :], gx[1:, :], gz[1:, :], closed)
+    open_z = ~geo.crosses_segments(gx[:, :-1], gz[:, :-1], gx[:, 1:], gz[:, 1:], closed)
     outside = np.zeros((nx, nz), dtype=bool)
     queue = deque()
     for i in range(nx):

@@ -139,6 +139,13 @@ def _loads(r: Request) -> Path:
     return r.out / "report.md"
 
 
+def _stokes(r: Request) -> Path:
+    from .stokes import run_stokes
+
+    run_stokes(r.out, spacing=r.spacing, sph=r.sph, echo=r.echo)
+    return r.out / "report.md"
+
+
 _RUN = frozenset({"spacing", "end", "scheme", "set"})
 VALIDATIONS: dict[str, Validation] = {v.name: v for v in (
     Validation("zhang2001", "the paper's standing wave at a wall against Zhang et al. 2001 and "
@@ -164,4 +171,7 @@ VALIDATIONS: dict[str, Validation] = {v.name: v for v in (
     Validation("loads", "still water beside walls, wall forces and pressures, the paddle's "
                "load", frozenset({"spacing", "spacings", "scheme", "set"}), _loads,
                min_spacings=1),
+    Validation("stokes", "Stokes' second problem: the oscillating layer over a bed, each wall "
+               "treatment, against the exact solution", frozenset({"spacing", "set"}), _stokes,
+               schemes=("modern",)),
 )}

@@ -1,0 +1,142 @@
+"""Periodic x (`geometry.periodic: x`) and the oscillating body force (`forcing`): the gather
+sees each particle's nearest image across the seam (against the brute-force reference), a
+periodic scene is the same wherever the seam falls, still water stays still and in the
+period, the force drives the free stream it should, and what cannot be periodic is refused."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from test_modern import jitter, reference
+from typer.testing import CliRunner
+
+from csph_cli.case import case_from_dict
+from csph_cli.cli import app
+from csph_cli.model import params as pm
+from csph_cli.model import state as st
+from csph_cli.model.diffusion import renormalised_density_gradient
+from csph_cli.model.loop_modern import finish_densities, prepare_rates
+from csph_cli.model.rates_modern import compute_rates_modern
+from csph_cli.run.assemble import build_model
+from csph_cli.run.runner import run_case
+from csph_cli.scene import build_scene
+
+
+def periodic(spacing=0.05, length=0.8, depth=0.3, forcing=None, **sph):
+    data = {"name": "p", "fluid": {"spacing": spacing, "depth": depth},
+            "geometry": {"walls": [[[0.0, 0.0], [length, 0.0]]], "periodic": "x"},
+            "time": {"end": 0.2}, "sph": {"scheme": "modern", **sph}}
+    if forcing:
+        data["forcing"] = forcing
+    case = case_from_dict(data)
+    return case, build_model(case, build_scene(case))
+
+
+def test_the_lattice_and_the_bed_repeat_across_the_seam():
+    _, m = periodic()
+    S, dx = m.S, 0.05
+    for kind in (st.FLUID, st.FIXED):
+        xs = np.unique(np.round(S[st.X, S[st.KIND] == kind] / dx, 9))
+        assert np.allclose(xs, np.arange(16) + 0.5)  # 16 columns, half a spacing off each end
+    assert m.prm[pm.PERIOD] == pytest.approx(0.8)
+    assert m.prm[pm.XMIN] == 0.0 and int(m.prm[pm.NCX]) * m.prm[pm.CELL] == pytest.approx(0.8)
+
+
+@pytest.mark.parametrize("sph", [{"boundary": "dynamic"},
+                                 {"boundary": "dynamic", "viscosity": "laminar", "nu": 1e-3,
+                                  "density_diffusion": {"type": "antuono", "delta": 0.1}}])
+def test_periodic_rates_match_brute_force_with_the_nearest_image(sph):
+    _, m = periodic(**sph)
+    jitter(m)
+    S, prm = m.S, m.prm
+    renormalised_density_gradient(S, m.n, prm, m.cstart)
+    compute_rates_modern(S, m.n, prm, m.cstart)
+    ref = reference(S, prm)
+    fl = S[st.KIND] == st.FLUID
+    near_seam = fl & ((S[st.X] < 0.2) | (S[st.X] > 0.6))
+    assert near_seam.sum() > 20
+    for key, row in (("drho", st.DRHO), ("ax", st.AX), ("az", st.AZ)):
+        want, got = ref[key][fl], S[row, fl]
+        assert np.max(np.abs(got - want)) / np.max(np.abs(want)) < 1e-9, key
+
+
+def test_a_periodic_scene_is_the_same_wherever_the_seam_falls():
+    """The same water, laid from a seam a quarter period along: every particle's rates equal
+    to round-off (a particle beside the seam in one is mid-flume in the other)."""
+    _, a = periodic(boundary="mdbc")
+    _, b = periodic(boundary="mdbc")
+    for m in (a, b):
+        jitter(m)
+    shift = 0.2
+    S = b.S
+    S[st.X] = np.where(S[st.KIND] == st.FLUID, (a.S[st.X] + shift) % 0.8, S[st.X])
+    b.S[st.Z], b.S[st.U], b.S[st.W] = a.S[st.Z], a.S[st.U], a.S[st.W]
+    b.S[st.RHO] = a.S[st.RHO]
+    # the bed of b is a's moved by the shift too (it is uniform: the same positions, re-matched)
+    for m in (a, b):
+        finish_densities(m.S, m.n, m.prm)
+        m.sort()
+        prepare_rates(m.S, m.n, m.prm, m.cstart)
+        compute_rates_modern(m.S, m.n, m.prm, m.cstart)
+    fa = a.S[:, a.S[st.KIND] == st.FLUID]
+    fb = b.S[:, b.S[st.KIND] == st.FLUID]
+    fa, fb = fa[:, np.argsort(fa[st.ID])], fb[:, np.argsort(fb[st.ID])]
+    for row in (st.DRHO, st.AX, st.AZ):
+        assert np.max(np.abs(fa[row] - fb[row])) <= 1e-9 * np.max(np.abs(fa[row])), row
+
+
+def test_still_water_in_a_periodic_flume_stays_still_and_in_its_period(tmp_path):
+    case, _ = periodic()
+    data = case.model_dump(mode="json")
+    data["time"]["end"] = 0.5
+    data["output"] = {"dir": str(tmp_path)}
+    run = run_case(case_from_dict(data), progress=False)
+    p = run.model.particles()
+    fluid = p["kind"] == 0
+    assert run.summary["n_retired"] == 0
+    assert fluid.sum() == run.summary["n_fluid"] == 16 * 6
+    assert np.all((p["x"][fluid] >= 0.0) & (p["x"][fluid] < 0.8 + 1e-9))
+    assert np.max(np.hypot(p["u"][fluid], p["w"][fluid])) < 0.01 * math.sqrt(9.81 * 0.3)
+
+
+def test_the_body_force_drives_the_free_stream_and_carries_water_across_the_seam(tmp_path):
+    """An oscillating force of amplitude A = U0 omega moves the water far from the bed as
+    U0 sin(omega t) (no advection in a uniform flow); with U0 / omega of a few spacings every
+    particle crosses the seam and comes back, and none is lost."""
+    period, u0 = 0.5, 0.6
+    case, _ = periodic(spacing=0.05, forcing={"amplitude": u0 * 2 * math.pi / period,
+                                              "period": period})
+    data = case.model_dump(mode="json")
+    data["time"]["end"] = 0.375  # three quarters of a period: u = -U0 far from the bed
+    data["output"] = {"dir": str(tmp_path)}
+    run = run_case(case_from_dict(data), progress=False)
+    p = run.model.particles()
+    fluid = p["kind"] == 0
+    assert fluid.sum() == run.summary["n_fluid"] and run.summary["n_retired"] == 0
+    top = fluid & (p["z"] > 0.15)
+    assert np.mean(p["u"][top]) == pytest.approx(-u0, rel=0.05)
+    assert np.all((p["x"][fluid] >= 0.0) & (p["x"][fluid] < 0.8 + 1e-9))
+
+
+runner = CliRunner()
+BED = "[[[0, 0], [0.8, 0]]]"
+
+
+@pytest.mark.parametrize("geometry, says", [
+    (f"{{walls: {BED}, periodic: x, wavemaker: {{type: piston, x: 0.1, top_z: 0.5, "
+     "period: 1, height: 0.01}}", "geometry.wavemaker"),
+    ("{walls: [[[0, 0.5], [0, 0], [0.8, 0]]], periodic: x}", "geometry.walls"),
+    ("{walls: [[[0, 0], [0.8, 0.1]]], periodic: x}", "geometry.walls"),
+    ("{walls: [[[0, 0], [0.81, 0]]], periodic: x}", "fluid.spacing"),
+    ("{walls: [[[0, 0], [0.2, 0]]], periodic: x}", "geometry.periodic"),
+])
+def test_what_cannot_be_periodic_is_one_clear_line(tmp_path, geometry, says):
+    path = tmp_path / "case.yaml"
+    path.write_text(f"name: p\nfluid: {{spacing: 0.05, depth: 0.3}}\ngeometry: {geometry}\n"
+                    "time: {end: 0.1}\n")
+    result = runner.invoke(app, ["check", str(path)])
+    assert result.exit_code == 2, result.output
+    assert says in result.output and "Traceback" not in result.output
+    assert len(result.output.strip().splitlines()) == 1
