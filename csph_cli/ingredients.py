@@ -170,6 +170,12 @@ INGREDIENTS = (
                "GUARD_R0 = mdbc_guard dx where there are mDBC particles: "
                "boundary_mdbc.contact_guard_factor, contact_damping_factor",
                params=("GUARD_R0",), write=_guard),
+    Ingredient("mdbc_velocity", Choice(("zero", "no_slip")), "zero", "zero",
+               "the velocity mDBC particles show the laminar term: their own, or no-slip at "
+               "the wall's face (2 v_wall - v_ghost)",
+               "MDBC_VELOCITY: boundary_mdbc.mdbc_density (the ghost's velocity, mirrored, into "
+               "state.UV, state.WV), rates_modern.compute_rates_modern, loads.boundary_reactions",
+               params=("MDBC_VELOCITY",)),
     Ingredient("boundary_layers", Number(1, 8, whole=True), None, None,
                "rows of boundary particles behind a wall; none: 1 for lennard_jones, else "
                "ceil(2 h_factor)",

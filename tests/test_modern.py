@@ -245,6 +245,49 @@ def test_mdbc_extrapolates_a_linear_field_exactly():
     assert np.any(want == 1000.0) and np.any(want > 1000.0)
 
 
+def test_no_slip_mdbc_walls_continue_a_linear_velocity_through_the_face():
+    """Under mdbc_velocity: no_slip a wall particle shows the viscous term 2 v_wall - v_ghost:
+    with a linear velocity field in the water the ghost's value is exact (the corrected
+    interpolation), so the velocity between particle and ghost passes through the wall's (zero)
+    at the face, halfway; its own velocity stays the wall's; the gather's viscous force near
+    the walls uses it, and nowhere else changes."""
+    _, m = tank(boundary="mdbc", viscosity="laminar", nu=1e-3, mdbc_velocity="no_slip")
+    S = m.S
+    fl = S[st.KIND] == st.FLUID
+    bd = S[st.KIND] == st.FIXED
+    S[st.U, fl] = 0.3 + 2.0 * S[st.Z, fl] - 0.5 * S[st.X, fl]
+    S[st.W, fl] = 0.7 * S[st.X, fl]
+    mdbc_density(S, m.n, m.prm, m.cstart)
+    xg = S[st.X] + 2 * S[st.WD] * S[st.NX]
+    zg = S[st.Z] + 2 * S[st.WD] * S[st.NZ]
+    ok = bd & (zg < 0.25) & (zg > 0.05) & (xg > 0.15) & (xg < 0.85)
+    assert ok.sum() > 20
+    x, z = xg[ok], zg[ok]
+    assert np.allclose(S[st.UV, ok], -(0.3 + 2.0 * z - 0.5 * x), rtol=0, atol=1e-9)
+    assert np.allclose(S[st.WV, ok], -0.7 * x, rtol=0, atol=1e-9)
+    assert np.all(S[st.U, bd] == 0.0) and np.all(S[st.W, bd] == 0.0)
+    compute_rates_modern(S, m.n, m.prm, m.cstart)
+    slip = S[st.AX, fl].copy()
+    _, still = tank(boundary="mdbc", viscosity="laminar", nu=1e-3)
+    still.S[st.U, fl], still.S[st.W, fl] = S[st.U, fl], S[st.W, fl]
+    mdbc_density(still.S, still.n, still.prm, still.cstart)
+    compute_rates_modern(still.S, still.n, still.prm, still.cstart)
+    xf, zf = S[st.X, fl], S[st.Z, fl]
+    mid = (xf > 0.2) & (xf < 0.8)  # 2h = 0.2 m from the side walls
+    near_bed, inner = mid & (zf < 0.1), mid & (zf > 0.2)
+    assert not np.allclose(slip[near_bed], still.S[st.AX, fl][near_bed])
+    assert np.allclose(slip[inner], still.S[st.AX, fl][inner], rtol=0, atol=1e-12)
+
+
+def test_no_slip_needs_mdbc_particles_and_the_laminar_term():
+    from csph_cli.case import CaseError
+
+    for sph in ({"boundary": "dynamic", "paddle_boundary": "same", "viscosity": "laminar"},
+                {"boundary": "mdbc", "viscosity": "artificial"}):
+        with pytest.raises(CaseError, match="mdbc_velocity"):
+            tank(mdbc_velocity="no_slip", **sph)
+
+
 def test_mdbc_walls_above_the_water_stay_at_the_atmospheres_pressure():
     """A still tank's side wall: particles above the water, whose ghosts reach only the water
     below them, stay at p = 0 (a plain Shepard average gave them 0.3-0.4 kPa, which pushed the

@@ -140,3 +140,27 @@ def test_what_cannot_be_periodic_is_one_clear_line(tmp_path, geometry, says):
     assert result.exit_code == 2, result.output
     assert says in result.output and "Traceback" not in result.output
     assert len(result.output.strip().splitlines()) == 1
+
+
+@pytest.mark.slow
+def test_the_stokes_layer_slips_at_the_presets_walls_and_not_with_no_slip(tmp_path):
+    """`csph validate stokes`'s runs at delta = 4 dx (coarse, dx 0.02): with the wall
+    particles' own velocity the layer's first row runs about a quarter of U0 too fast (the
+    no-slip point 0.7 dx behind the face); with mdbc_velocity: no_slip within 6 %; the free
+    stream within 2 % of U0 either way."""
+    import xarray as xr
+
+    from csph_cli.workflows.validate import stokes as sk
+
+    found = {}
+    for label in ("mdbc", "mdbc, no_slip"):
+        case = case_from_dict(sk.case_data(0.02, 4, sk.WALLS[label], {}, tmp_path / label))
+        run_case(case, progress=False)
+        heights = np.array([p.z for p in case.gauges.points])
+        with xr.open_dataset(tmp_path / label / "gauges.nc") as ds:
+            found[label] = sk.measure(ds.load(), heights, 4 * 0.02)
+    assert 0.15 < found["mdbc"]["amplitude_error"] < 0.35
+    assert abs(found["mdbc, no_slip"]["amplitude_error"]) < 0.06
+    assert found["mdbc, no_slip"]["phase_error_deg"] < 4.0
+    for m in found.values():
+        assert m["free_stream"] == pytest.approx(1.0, abs=0.02)

@@ -27,12 +27,14 @@ from .params import (
     GAMMA,
     GZ,
     KERNEL,
+    MDBC_VELOCITY,
+    MDBC_VELOCITY_NO_SLIP,
     PADDLE_BOUNDARY,
     RHO_REF,
     SIGMA_K,
     H,
 )
-from .state import FIXED, FLUID, KIND, MASS, NX, NZ, PADDLE, RHO, WD, X, Z
+from .state import FIXED, FLUID, KIND, MASS, NX, NZ, PADDLE, RHO, UV, WD, WV, U, W, X, Z
 from .terms import lennard_jones_factor
 
 DET_MIN = 1e-3  # below it the corrected system is ill-posed (too few fluid neighbours)
@@ -53,6 +55,7 @@ def mdbc_density(S, n, prm, cstart):
     rho_ref, b_tait, gamma, g = prm[RHO_REF], prm[B_TAIT], prm[GAMMA], -prm[GZ]
     walls = int(prm[BOUNDARY]) == BOUNDARY_MDBC
     paddle = walls or prm[PADDLE_BOUNDARY] > 0.0  # or the paddle alone, beside dynamic walls
+    no_slip = int(prm[MDBC_VELOCITY]) == MDBC_VELOCITY_NO_SLIP
     for a in prange(n):
         k = S[KIND, a]
         if not ((k == FIXED and walls) or (k == PADDLE and paddle)):
@@ -63,14 +66,16 @@ def mdbc_density(S, n, prm, cstart):
         # A (3x3, row-major) and the right-hand side
         a00 = a01 = a02 = a10 = a11 = a12 = a20 = a21 = a22 = 0.0
         b0 = b1 = b2 = b3 = 0.0
+        u0 = u1 = u2 = w0 = w1 = w2 = 0.0  # the velocity's right-hand sides (no_slip)
         ix, iz = cell_coords(xg, zg, prm)
         for jz in range(iz - reach, iz + reach + 1):
             for seg in range(segments):
                 first, last, shift = row_segment(cstart, prm, ix, jz, reach, seg)
+                xg_image = xg + shift  # as this range sees it
                 for b in range(first, last):
                     if S[KIND, b] != FLUID:
                         continue
-                    dx = xg - S[X, b] + shift
+                    dx = xg_image - S[X, b]
                     dz = zg - S[Z, b]
                     r2 = dx * dx + dz * dz
                     if r2 >= support2:
@@ -98,10 +103,27 @@ def mdbc_density(S, n, prm, cstart):
                     # b's density carried to a's height: rho_b - (rho^H_b - rho^H_a)
                     b3 += (rho_b - hydrostatic_density_difference(rho_ref, g, b_tait, gamma,
                                                                   S[Z, a] - S[Z, b])) * w
+                    if no_slip:
+                        ub, wb = S[U, b], S[W, b]
+                        u0 += ub * w
+                        u1 += ub * gx
+                        u2 += ub * gz
+                        w0 += wb * w
+                        w1 += wb * gx
+                        w2 += wb * gz
         shepard = b3 / a00 if a00 > 0.0 else rho_ref
         # never below the atmosphere's: a wall does not pull on the water
         S[RHO, a] = max(ghost_extrapolation(a00, a01, a02, a10, a11, a12, a20, a21, a22,
                                             b0, b1, b2, shepard, h, d, nx, nz), rho_ref)
+        if no_slip:
+            # v_a = 2 v_wall - v_ghost: the profile through the ghost and the particle meets
+            # the wall's velocity at the face, halfway (d = 0: the ghost's own value)
+            ug = ghost_extrapolation(a00, a01, a02, a10, a11, a12, a20, a21, a22, u0, u1, u2,
+                                     u0 / a00 if a00 > 0.0 else 0.0, h, 0.0, nx, nz)
+            wg = ghost_extrapolation(a00, a01, a02, a10, a11, a12, a20, a21, a22, w0, w1, w2,
+                                     w0 / a00 if a00 > 0.0 else 0.0, h, 0.0, nx, nz)
+            S[UV, a] = 2.0 * S[U, a] - ug
+            S[WV, a] = 2.0 * S[W, a] - wg
 
 
 @kernel

@@ -47,9 +47,10 @@ def row_segments(prm):
 @kernel
 def row_segment(cstart, prm, ix, jz, reach, seg):
     """Range `seg` of the cells ix - reach .. ix + reach in cell row jz, and the shift to add to
-    x_a - x_b for its particles: 0, those within the grid; 1 and 2 (periodic in x), those past
-    its left end (the row's last cells, a period to the left: + PERIOD) and past its right end
-    (its first cells, a period to the right: - PERIOD). Empty off the grid or past no end."""
+    x_a before it meets the range's particles (once a range, not per pair): 0, those within the
+    grid; 1 and 2 (periodic in x), those past its left end (the row's last cells, a period to
+    the left: + PERIOD) and past its right end (its first cells, a period to the right:
+    - PERIOD). Empty off the grid or past no end."""
     ncx = int(prm[NCX])
     if jz < 0 or jz >= int(prm[NCZ]):
         return 0, 0, 0.0

@@ -77,13 +77,14 @@ def energies(S, prm, cstart):
         for jz in range(iz - reach, iz + reach + 1):
             for seg in range(segments):
                 first, last, shift = row_segment(cstart, prm, ix, jz, reach, seg)
+                xa_image = S[X, a] + shift  # as this range sees it
                 for j in range(first, last):
                     kind_j = S[KIND, j]
                     if kind_j != FIXED and kind_j != PADDLE:
                         continue
                     if not springs and not (mdbc_walls or kind_j == PADDLE):
                         continue
-                    r = math.hypot(S[X, a] - S[X, j] + shift, S[Z, a] - S[Z, j])
+                    r = math.hypot(xa_image - S[X, j], S[Z, a] - S[Z, j])
                     if r < radius:
                         q = radius / r
                         spring += d_lj * ((q ** n1 - 1.0) / n1 - (q ** n2 - 1.0) / n2)

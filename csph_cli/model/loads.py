@@ -23,6 +23,8 @@ from .params import (
     LJ_N1,
     LJ_N2,
     LJ_R0,
+    MDBC_VELOCITY,
+    MDBC_VELOCITY_NO_SLIP,
     NU,
     PADDLE_BOUNDARY,
     R2_SOFTENING,
@@ -32,7 +34,7 @@ from .params import (
     WALL_VISCOSITY,
     H,
 )
-from .state import FLUID, ID, KIND, MASS, NX, NZ, PADDLE, RETIRED, RHO, C, P, U, W, X, Z
+from .state import FLUID, ID, KIND, MASS, NX, NZ, PADDLE, RETIRED, RHO, UV, WV, C, P, U, W, X, Z
 from .terms import lennard_jones_factor
 from .viscosity import artificial_viscosity_pair, laminar_viscosity, momentum_pair
 
@@ -55,6 +57,7 @@ def boundary_reactions(S, n, prm, cstart, wanted, out):
     c_ref = prm[C_REF]
     paddle_mdbc = prm[PADDLE_BOUNDARY] > 0.0
     laminar = int(prm[VISCOSITY]) == VISCOSITY_LAMINAR
+    no_slip = int(prm[MDBC_VELOCITY]) == MDBC_VELOCITY_NO_SLIP
     nu, wall_visc = prm[NU], prm[WALL_VISCOSITY]
     reach = int(prm[CELL_REACH])
     segments = row_segments(prm)
@@ -77,10 +80,11 @@ def boundary_reactions(S, n, prm, cstart, wanted, out):
         for jz in range(iz - reach, iz + reach + 1):
             for seg in range(segments):
                 first, last, shift = row_segment(cstart, prm, ix, jz, reach, seg)
+                xb_image = xb + shift  # as this range sees it
                 for a in range(first, last):
                     if S[KIND, a] != FLUID:
                         continue
-                    dx = S[X, a] - xb - shift  # r_ab = r_a - r_b, as in the fluid's gather
+                    dx = S[X, a] - xb_image  # r_ab = r_a - r_b, as in the fluid's gather
                     dz = S[Z, a] - zb
                     r2 = dx * dx + dz * dz
                     if r2 >= support2:
@@ -108,6 +112,8 @@ def boundary_reactions(S, n, prm, cstart, wanted, out):
                     if laminar:
                         s = momentum_pair(S[MASS, b], pr2_a, pr2_b, 0.0, grad_f)
                         sv = laminar_viscosity(S[MASS, b], nu, rho_a, rho_b, grad_f, r2, inv_r2e)
+                        if no_slip and mdbc_b:  # as the fluid's gather
+                            du, dw = S[U, a] - S[UV, b], S[W, a] - S[WV, b]
                         fx -= m_a * (s * dx + sv * du)
                         fz -= m_a * (s * dz + sv * dw)
                     else:

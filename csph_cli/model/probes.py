@@ -31,10 +31,11 @@ def interpolate_at(S, prm, cstart, xp, zp):
     for jz in range(iz - reach, iz + reach + 1):
         for seg in range(segments):
             first, last, shift = row_segment(cstart, prm, ix, jz, reach, seg)
+            xp_image = xp + shift  # as this range sees it
             for b in range(first, last):
                 if S[KIND, b] != FLUID:
                     continue
-                dx = xp - S[X, b] + shift
+                dx = xp_image - S[X, b]
                 dz = zp - S[Z, b]
                 r2 = dx * dx + dz * dz
                 if r2 >= support2:
@@ -96,11 +97,12 @@ def wet_fraction(S, prm, cstart, xp, zp):
     for jz in range(iz - reach, iz + reach + 1):
         for seg in range(segments):
             first, last, shift = row_segment(cstart, prm, ix, jz, reach, seg)
+            xp_image = xp + shift  # as this range sees it
             for b in range(first, last):
                 kind = S[KIND, b]
                 if kind == RETIRED:
                     continue
-                dx = xp - S[X, b] + shift
+                dx = xp_image - S[X, b]
                 dz = zp - S[Z, b]
                 r2 = dx * dx + dz * dz
                 if r2 >= support2:

@@ -88,8 +88,9 @@ def compute_rates(S, n, prm, cstart):
         for jz in range(iz - reach, iz + reach + 1):
             for seg in range(segments):
                 first, last, shift = row_segment(cstart, prm, ix, jz, reach, seg)
+                xa_image = xa + shift  # as this range sees it
                 for b in range(first, last):
-                    dx = xa - S[X, b] + shift
+                    dx = xa_image - S[X, b]
                     dz = za - S[Z, b]
                     r2 = dx * dx + dz * dz
                     if r2 >= support2 or b == a:

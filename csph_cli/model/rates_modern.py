@@ -42,6 +42,8 @@ from .params import (
     LJ_N1,
     LJ_N2,
     LJ_R0,
+    MDBC_VELOCITY,
+    MDBC_VELOCITY_NO_SLIP,
     NU,
     PADDLE_BOUNDARY,
     R2_SOFTENING,
@@ -74,9 +76,11 @@ from .state import (
     PR2,
     RETIRED,
     RHO,
+    UV,
     VOL,
     VX,
     VZ,
+    WV,
     C,
     U,
     W,
@@ -109,6 +113,7 @@ def compute_rates_modern(S, n, prm, cstart):
     guard = guard_r0 > 0.0
     guard2 = guard_r0 * guard_r0
     laminar = int(prm[VISCOSITY]) == VISCOSITY_LAMINAR
+    no_slip = int(prm[MDBC_VELOCITY]) == MDBC_VELOCITY_NO_SLIP
     nu = prm[NU]
     wall_visc = prm[WALL_VISCOSITY]
     c_ref = prm[C_REF]
@@ -133,10 +138,11 @@ def compute_rates_modern(S, n, prm, cstart):
                 for jz in range(iz - reach, iz + reach + 1):
                     for seg in range(segments):
                         first, last, shift = row_segment(cstart, prm, ix, jz, reach, seg)
+                        xa_image = xa + shift  # as this range sees it
                         for b in range(first, last):
                             if S[KIND, b] != FLUID:
                                 continue
-                            dx = xa - S[X, b] + shift
+                            dx = xa_image - S[X, b]
                             dz = za - S[Z, b]
                             r2 = dx * dx + dz * dz
                             if r2 >= support2:
@@ -162,8 +168,9 @@ def compute_rates_modern(S, n, prm, cstart):
         for jz in range(iz - reach, iz + reach + 1):
             for seg in range(segments):
                 first, last, shift = row_segment(cstart, prm, ix, jz, reach, seg)
+                xa_image = xa + shift  # as this range sees it
                 for b in range(first, last):
-                    dx = xa - S[X, b] + shift
+                    dx = xa_image - S[X, b]
                     dz = za - S[Z, b]
                     r2 = dx * dx + dz * dz
                     if r2 >= support2 or b == a:
@@ -212,8 +219,12 @@ def compute_rates_modern(S, n, prm, cstart):
                     if laminar:
                         s = momentum_pair(m_b, pr2_ab, S[PR2, b], 0.0, grad_f)
                         sv = laminar_viscosity(m_b, nu, rho_a, rho_b, grad_f, r2, inv_r2e)
-                        fx = s * dx + sv * du
-                        fz = s * dz + sv * dw
+                        if no_slip and mdbc_b:  # the wall's mirrored velocity (mdbc_density)
+                            fx = s * dx + sv * (ua - S[UV, b])
+                            fz = s * dz + sv * (wa - S[WV, b])
+                        else:
+                            fx = s * dx + sv * du
+                            fz = s * dz + sv * dw
                     else:
                         pi_ab = artificial_viscosity_pair(vdotr, inv_r2e, h, rho_a, rho_b, c_a,
                                                           S[C, b], alpha, beta)

@@ -32,10 +32,11 @@ def shepard_filter(S, n, prm, cstart):
         for jz in range(iz - reach, iz + reach + 1):
             for seg in range(segments):
                 first, last, shift = row_segment(cstart, prm, ix, jz, reach, seg)
+                xa_image = xa + shift  # as this range sees it
                 for b in range(first, last):
                     if S[KIND, b] != FLUID:
                         continue
-                    dx = xa - S[X, b] + shift
+                    dx = xa_image - S[X, b]
                     dz = za - S[Z, b]
                     r2 = dx * dx + dz * dz
                     if r2 >= support2:
@@ -84,10 +85,11 @@ def shepard_filter_hydrostatic(S, n, prm, cstart):
         for jz in range(iz - reach, iz + reach + 1):
             for seg in range(segments):
                 first, last, shift = row_segment(cstart, prm, ix, jz, reach, seg)
+                xa_image = xa + shift  # as this range sees it
                 for b in range(first, last):
                     if S[KIND, b] != FLUID:
                         continue
-                    dx = xa - S[X, b] + shift
+                    dx = xa_image - S[X, b]
                     dz = za - S[Z, b]
                     r2 = dx * dx + dz * dz
                     if r2 >= support2:

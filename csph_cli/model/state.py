@@ -30,7 +30,10 @@ N_CARRIED = 19
 X0, Z0, U0, W0, RHO0 = range(19, 24)
 DRHO, AX, AZ, VX, VZ, DT_BOUND, PADDLE_POWER = range(24, 31)
 GRX, GRZ, CGX, CGZ, DIVR = range(31, 36)
-NFIELDS = 36
+# the velocity an mDBC particle shows the laminar term under `mdbc_velocity: no_slip`: its
+# ghost node's mirrored, so that the water's velocity goes to the wall's at the wall's face
+UV, WV = range(36, 38)
+NFIELDS = 38
 
 
 def new_state(n: int) -> np.ndarray:

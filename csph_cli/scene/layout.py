@@ -155,7 +155,8 @@ def build_scene(case: Case) -> Scene:
 
     h = case.sph.h_factor * dx
     margin = 4.0 * h + case.sph.boundary_layers * dx
-    box = (xmin - margin, xmax + margin, zmin - margin, zmax + max(margin, 0.5 * (zmax - zmin)))
+    top = max(zmax, z_wet)  # a periodic flume's bed line lies below its water
+    box = (xmin - margin, xmax + margin, zmin - margin, top + max(margin, 0.5 * (top - zmin)))
     _check_gauges(case, box)
     wave_height = _wave_height(case, still)
     scene = Scene(spacing=dx, fluid_x=fx, fluid_z=fz, fluid_surface=surf, fixed=fixed,

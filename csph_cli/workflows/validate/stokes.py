@@ -27,7 +27,11 @@ from ...output.report import figure, markdown_table, save, text_table
 from ...run.runner import run_case
 
 THICKNESSES = (2, 4, 8)  # delta, in spacings
-WALLS = ("mdbc", "dynamic", "lennard_jones")
+# the wall treatments compared, each a row of sph keys beside the modern preset
+WALLS = {"mdbc": {"boundary": "mdbc"},
+         "mdbc, no_slip": {"boundary": "mdbc", "mdbc_velocity": "no_slip"},
+         "dynamic": {"boundary": "dynamic"},
+         "lennard_jones": {"boundary": "lennard_jones"}}
 PERIOD = 1.0  # s, of the forcing
 U0 = 0.02  # m/s, the free stream's amplitude: a particle's excursion U0 / omega ~ 0.3 dx
 COLUMNS = 16  # the period is this many spacings long (at least 5 h)
@@ -40,8 +44,9 @@ GOAL_AMPLITUDE = 0.02  # of U0, at delta = 4 dx (issue 26)
 GOAL_PHASE_DEG = 2.0
 
 
-def case_data(spacing: float, n_delta: int, boundary: str, sph: dict, out: Path) -> dict:
-    """The periodic flume for a layer n_delta spacings thick beside `boundary` walls."""
+def case_data(spacing: float, n_delta: int, walls: dict, sph: dict, out: Path) -> dict:
+    """The periodic flume for a layer n_delta spacings thick beside the walls of `walls` (sph
+    keys), with the other keys of `sph`."""
     omega = 2.0 * math.pi / PERIOD
     delta = n_delta * spacing
     depth = spacing * math.ceil(max(8.0 * delta, 24.0 * spacing) / spacing)
@@ -51,11 +56,11 @@ def case_data(spacing: float, n_delta: int, boundary: str, sph: dict, out: Path)
     points = [{"name": f"u{j:03d}", "kind": "velocity", "x": x_mid, "z": (j + 0.5) * spacing}
               for j in range(rows)]
     return {
-        "name": f"stokes_{boundary}_{n_delta}dx",
+        "name": f"stokes_{n_delta}dx",
         "fluid": {"spacing": spacing, "depth": depth},
         "geometry": {"walls": [[[0.0, 0.0], [length, 0.0]]], "periodic": "x"},
         "forcing": {"amplitude": U0 * omega, "period": PERIOD},
-        "sph": {"scheme": "modern", **sph, "boundary": boundary, "viscosity": "laminar",
+        "sph": {"scheme": "modern", **sph, **walls, "viscosity": "laminar",
                 "nu": 0.5 * delta * delta * omega},
         "time": {"end": PERIODS * PERIOD},
         "output": {"dir": str(out)},
@@ -96,10 +101,10 @@ def run_stokes(out: Path, spacing: float | None = None, sph: dict | None = None,
     sph = {k: v for k, v in (sph or {}).items() if k != "scheme"}
     out.mkdir(parents=True, exist_ok=True)
     rows, results = [], {}
-    for boundary in WALLS:
+    for boundary, walls in WALLS.items():
         for n_delta in THICKNESSES:
-            run_dir = out / f"{boundary}_{n_delta}dx"
-            data = case_data(spacing, n_delta, boundary, sph, run_dir)
+            run_dir = out / f"{boundary.replace(', ', '_')}_{n_delta}dx"
+            data = case_data(spacing, n_delta, walls, sph, run_dir)
             case = case_from_dict(data, source="validate:stokes")
             run = run_case(case, progress=sys.stderr.isatty())
             heights = np.array([p.z for p in case.gauges.points])
@@ -150,7 +155,7 @@ def _figure(results: dict, spacing: float, path: Path) -> None:
         z = np.array(m["z"]) / (4 * spacing)
         axes[0].plot(m["amplitude"], z, "o", ms=3, label=boundary)
         axes[1].plot(m["lead_deg"], z, "o", ms=3, label=boundary)
-    m = results[f"{WALLS[0]}_4"]
+    m = results[f"{next(iter(WALLS))}_4"]
     z = np.array(m["z"]) / (4 * spacing)
     axes[0].plot(m["exact_amplitude"], z, "k-", label="exact")
     axes[1].plot(m["exact_lead_deg"], z, "k-", label="exact")
