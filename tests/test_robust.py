@@ -135,3 +135,28 @@ def test_an_interrupted_validation_ends_quietly_without_a_report(tmp_path):
     assert "Traceback" not in err and "interrupted" in err
     assert json.loads((out / "run" / "summary.json").read_text())["status"] == "interrupted"
     assert not (out / "report.md").exists()
+
+
+def test_a_checkpoint_of_an_older_layout_is_refused_in_one_line(tmp_path):
+    """A checkpoint of another format (the meta record's or the state's rows) is refused with
+    what to do, never read into the wrong rows."""
+    import json
+
+    from csph_cli.run.assemble import build_model
+    from csph_cli.run.checkpoint import CheckpointMismatch, load_checkpoint, save_checkpoint
+    from csph_cli.scene import build_scene
+
+    case = case_from_dict(flume_dict(spacing=0.05, end=0.1), "t")
+    model = build_model(case, build_scene(case))
+    path = tmp_path / "checkpoint.npz"
+    save_checkpoint(path, model, [])
+    load_checkpoint(path, model, [])  # its own is read
+    with np.load(path) as data:
+        S, meta = data["S"], json.loads(str(data["meta"]))
+    np.savez(path, S=S[:-2], meta=np.array(json.dumps(meta)))  # the rows of an older csph
+    with pytest.raises(CheckpointMismatch, match="rows"):
+        load_checkpoint(path, model, [])
+    meta["version"] = 2
+    np.savez(path, S=S, meta=np.array(json.dumps(meta)))
+    with pytest.raises(CheckpointMismatch, match="format 2"):
+        load_checkpoint(path, model, [])

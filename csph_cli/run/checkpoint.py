@@ -26,7 +26,9 @@ class Checkpoint(Callback):
         pass
 
 
-CHECKPOINT_VERSION = 2  # the layout of the meta record; a checkpoint of another is refused
+# the layout of the meta record and of the state's rows (model/state.py); a checkpoint of
+# another is refused
+CHECKPOINT_VERSION = 3
 
 
 def save_checkpoint(path, model: Model, callbacks: list) -> None:
@@ -51,6 +53,9 @@ def load_checkpoint(path, model: Model, callbacks: list) -> None:
         raise CheckpointMismatch(
             f"{path}: a checkpoint of format {meta.get('version', 1)}, written by an older "
             f"csph; allowed: format {CHECKPOINT_VERSION} (run the case again from the start)")
+    if S.shape[0] != model.S.shape[0]:
+        raise CheckpointMismatch(f"{path}: the checkpoint's state has {S.shape[0]} rows, this "
+                                 f"csph's {model.S.shape[0]}: run the case again from the start")
     if S.shape != model.S.shape:
         raise CheckpointMismatch(f"{path}: the checkpoint holds {S.shape[1]} particles, the case "
                          f"{model.S.shape[1]}: it belongs to another case or spacing")
