@@ -157,6 +157,12 @@ def test_modern_rates_match_brute_force(sph):
     # the dynamic boundary: its particles' continuity rate is the reference's (mDBC's have none)
     _, m = tank(boundary="dynamic", **sph)
     jitter(m)
+    assert_gather_matches_reference(m)
+
+
+def assert_gather_matches_reference(m):
+    """The modern gather's rates of a (jittered) model against `reference`, to round-off: the
+    fluid's continuity and momentum, the dynamic boundary particles' continuity."""
     S, prm = m.S, m.prm
     renormalised_density_gradient(S, m.n, prm, m.cstart)
     compute_rates_modern(S, m.n, prm, m.cstart)

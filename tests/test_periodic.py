@@ -9,14 +9,13 @@ import math
 
 import numpy as np
 import pytest
-from test_modern import jitter, reference
+from test_modern import assert_gather_matches_reference, jitter
 from typer.testing import CliRunner
 
 from csph_cli.case import case_from_dict
 from csph_cli.cli import app
 from csph_cli.model import params as pm
 from csph_cli.model import state as st
-from csph_cli.model.diffusion import renormalised_density_gradient
 from csph_cli.model.loop_modern import finish_densities, prepare_rates
 from csph_cli.model.rates_modern import compute_rates_modern
 from csph_cli.run.assemble import build_model
@@ -50,16 +49,10 @@ def test_the_lattice_and_the_bed_repeat_across_the_seam():
 def test_periodic_rates_match_brute_force_with_the_nearest_image(sph):
     _, m = periodic(**sph)
     jitter(m)
-    S, prm = m.S, m.prm
-    renormalised_density_gradient(S, m.n, prm, m.cstart)
-    compute_rates_modern(S, m.n, prm, m.cstart)
-    ref = reference(S, prm)
-    fl = S[st.KIND] == st.FLUID
-    near_seam = fl & ((S[st.X] < 0.2) | (S[st.X] > 0.6))
+    S = m.S
+    near_seam = (S[st.KIND] == st.FLUID) & ((S[st.X] < 0.2) | (S[st.X] > 0.6))
     assert near_seam.sum() > 20
-    for key, row in (("drho", st.DRHO), ("ax", st.AX), ("az", st.AZ)):
-        want, got = ref[key][fl], S[row, fl]
-        assert np.max(np.abs(got - want)) / np.max(np.abs(want)) < 1e-9, key
+    assert_gather_matches_reference(m)  # the reference takes the nearest image
 
 
 def test_a_periodic_scene_is_the_same_wherever_the_seam_falls():

@@ -70,15 +70,10 @@ def row_segment(cstart, prm, ix, jz, reach, seg):
 @kernel
 def wrapped_x(x, prm):
     """x brought into the period [XMIN, XMIN + PERIOD) (periodic in x; else x as it is)."""
-    period = prm[PERIOD]
-    if period <= 0.0:
+    period, x0 = prm[PERIOD], prm[XMIN]
+    if period <= 0.0 or x0 <= x < x0 + period:  # a point inside keeps its bits
         return x
-    if x < prm[XMIN]:  # one period at most is crossed in a step; a far point wraps in whole
-        return x + period if x + period >= prm[XMIN] else prm[XMIN] + (x - prm[XMIN]) % period
-    if x >= prm[XMIN] + period:
-        return x - period if x - period < prm[XMIN] + period else (
-            prm[XMIN] + (x - prm[XMIN]) % period)
-    return x
+    return x0 + (x - x0) % period
 
 
 @serial

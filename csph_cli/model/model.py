@@ -54,10 +54,15 @@ class _PhysicsMethods:
         return self.cfl * self.h / self.c_ref
 
     @property
+    def g_depth(self) -> float:
+        """g (d + H): the still water's depth and the wave's height (eqs. 9, 10)."""
+        return self.gravity * (self.depth + self.wave_height)
+
+    @property
     def lj_d(self) -> float:
         """D of the Lennard-Jones wall force, eq. (10): as given, or g (d + H)."""
         d = self.lj.get("D")
-        return d if d is not None else self.gravity * (self.depth + self.wave_height)
+        return d if d is not None else self.g_depth
 
     @property
     def sph(self) -> dict:
@@ -194,8 +199,7 @@ class Model:
                                  f"= {2 * ph.h:g} m)")
             cell, xmax = length / ncx, xmin + length
         ncz = max(1, math.ceil((zmax - zmin) / cell))
-        run = ingredients.Run(spacing=ph.spacing, rho_ref=ph.rho_ref,
-                              g_depth=ph.gravity * (ph.depth + ph.wave_height),
+        run = ingredients.Run(spacing=ph.spacing, rho_ref=ph.rho_ref, g_depth=ph.g_depth,
                               has_paddle=paddle is not None)
         self.prm = pm.pack(
             h=ph.h, sigma=sigma_2d(ph.h), rho_ref=ph.rho_ref, b_tait=ph.b_tait, c_ref=ph.c_ref,
