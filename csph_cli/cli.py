@@ -11,6 +11,7 @@ from rich.console import Console
 from .case import CaseError, load_case, resolved_yaml
 from .run.assemble import paddle_of
 from .scene import SceneError, build_scene
+from .workflows.validate.registry import VALIDATIONS, Request
 
 app = typer.Typer(add_completion=False, no_args_is_help=True,
                   help="csph: 2D weakly compressible SPH for wave flumes.")
@@ -253,8 +254,7 @@ def _ablation_rows(rows: str) -> list[str]:
 
 
 @app.command()
-def validate(name: str = typer.Argument(..., help="zhang2001 | still_tank | propagation | "
-                                        "dambreak | ablation | streaming | absorption | loads"),
+def validate(name: str = typer.Argument(..., help=" | ".join(VALIDATIONS)),
              spacing: float = typer.Option(None, "--spacing", help="particle spacing dx"),
              spacings: str = typer.Option(None, "--spacings",
                                           help="zhang2001, loads: a sweep, e.g. "
@@ -279,7 +279,6 @@ def validate(name: str = typer.Argument(..., help="zhang2001 | still_tank | prop
                                       help="ablation: only these rows, e.g. dynamic,symplectic "
                                       "(default all)")):
     """Run a validation against published references; writes report.md and validation.json."""
-    from .workflows.validate.registry import VALIDATIONS, Request
 
     v = VALIDATIONS.get(name)
     if v is None:

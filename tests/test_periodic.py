@@ -157,3 +157,85 @@ def test_the_stokes_layer_slips_at_the_presets_walls_and_not_with_no_slip(tmp_pa
     assert found["mdbc, no_slip"]["phase_error_deg"] < 4.0
     for m in found.values():
         assert m["free_stream"] == pytest.approx(1.0, abs=0.02)
+
+
+def wave_case(tmp_path=None, spacing=0.04, height=0.04, end=0.2, gauges=None, **extra):
+    data = {"name": "w", "fluid": {"spacing": spacing, "depth": 0.3},
+            "geometry": {"walls": [[[0.0, 0.0], [2.0, 0.0]]], "periodic": "x"},
+            "initial_wave": {"height": height}, "time": {"end": end},
+            "sph": {"scheme": "modern"}, **extra}
+    if tmp_path is not None:
+        data["output"] = {"dir": str(tmp_path)}
+    if gauges:
+        data["gauges"] = {"every": 0.02, "points": gauges}
+    return case_from_dict(data)
+
+
+def test_the_initial_wave_holds_the_waves_mass_and_linear_theorys_velocity():
+    """Each column filled to d + a cos(kx) to a node, the still water's mass in all; u, w and
+    the pressure of linear theory at each particle."""
+    dx, a, d = 0.02, 0.02, 0.3
+    case = wave_case(spacing=dx, height=2 * a)
+    scene = build_scene(case)
+    still = build_scene(case_from_dict({**case.model_dump(mode="json"), "initial_wave": None}))
+    assert scene.n_fluid == still.n_fluid  # cos kx averages to nothing over the period
+    k = 2 * math.pi / 2.0
+    omega = math.sqrt(9.81 * k * math.tanh(k * d))
+    assert scene.initial_wave.omega == pytest.approx(omega)
+    columns = np.round(scene.fluid_x / dx - 0.5).astype(int)
+    count = np.bincount(columns)
+    x_col = (np.arange(count.size) + 0.5) * dx
+    assert np.max(np.abs(count * dx - (d + a * np.cos(k * x_col)))) <= dx
+    m = build_model(case, scene)
+    fluid = m.S[st.KIND] == st.FLUID
+    S = m.S[:, fluid]
+    x, z = S[st.X], S[st.Z]
+    u_lin = a * omega * np.cosh(k * z) / math.sinh(k * d) * np.cos(k * x)
+    w_lin = a * omega * np.sinh(k * z) / math.sinh(k * d) * np.sin(k * x)
+    assert np.allclose(S[st.U], u_lin) and np.allclose(S[st.W], w_lin)
+    p_lin = 1000 * 9.81 * (d - z + a * np.cos(k * x) * np.cosh(k * z) / math.cosh(k * d))
+    assert np.allclose(S[st.P], np.maximum(p_lin, 0.0), atol=1.0)
+
+
+def test_the_initial_wave_runs_towards_plus_x_at_its_celerity(tmp_path):
+    """At dx 0.02 (15 spacings deep, a one spacing), over one period: the crest at x = 0
+    arrives at L/4 a quarter period later, and the height holds within 15 %."""
+    from csph_cli.analysis.standing import harmonic_fit
+
+    xs = (0.01, 0.51)
+    case = wave_case(tmp_path, spacing=0.02, end=1.4, gauges=[{"name": f"e{i}", "kind": "surface", "x": x}
+                                                 for i, x in enumerate(xs)])
+    run = run_case(case, progress=False)
+    assert run.summary["status"] == "ok"
+    import xarray as xr
+
+    with xr.open_dataset(tmp_path / "gauges.nc") as ds:
+        t = ds["time"].values
+        eta = np.column_stack([ds["e0"].values, ds["e1"].values])
+    omega = build_scene(case).initial_wave.omega
+    win = t <= 2 * math.pi / omega
+    _, amp, phase = harmonic_fit(t[win], eta[win], omega)
+    assert np.all(np.abs(amp / 0.02 - 1.0) < 0.15), amp
+    lag = (phase[1] - phase[0]) % (2 * math.pi)  # eta = a cos(k x - omega t): L/4 lags pi/2
+    assert lag == pytest.approx(math.pi / 2, abs=0.25)
+
+
+@pytest.mark.parametrize("change, says", [
+    ({"geometry": {"walls": [[[0.0, 0.0], [2.0, 0.0]]]}}, "initial_wave"),
+    ({"initial_wave": {"height": 0.3}}, "initial_wave.height"),
+    ({"geometry": {"walls": [[[0.0, 0.0], [1.0, 0.05], [2.0, 0.0]]], "periodic": "x"}},
+     "initial_wave"),
+    ({"fluid": {"spacing": 0.04, "depth": 0.3, "settle": {"time": 1.0}}}, "fluid.settle"),
+])
+def test_an_initial_wave_that_cannot_be_is_one_clear_line(tmp_path, change, says):
+    import yaml
+
+    data = {"name": "w", "fluid": {"spacing": 0.04, "depth": 0.3},
+            "geometry": {"walls": [[[0.0, 0.0], [2.0, 0.0]]], "periodic": "x"},
+            "initial_wave": {"height": 0.04}, "time": {"end": 0.1}, **change}
+    path = tmp_path / "case.yaml"
+    path.write_text(yaml.safe_dump(data))
+    result = runner.invoke(app, ["check", str(path)])
+    assert result.exit_code == 2, result.output
+    assert says in result.output and "Traceback" not in result.output
+    assert len(result.output.strip().splitlines()) == 1

@@ -185,7 +185,11 @@ def standing_wave_u_amplitude(
 
 def breaking_steepness_limit(period: float, depth: float, g: float = G) -> float:
     """Miche (1944) breaking limit: H_max = 0.142 L tanh(k d)."""
-    k = wavenumber(period, depth, g)
+    return miche_height(wavenumber(period, depth, g), depth)
+
+
+def miche_height(k: float, depth: float) -> float:
+    """Miche (1944): the highest wave of wavenumber k in depth d, 0.142 L tanh(k d)."""
     return 0.142 * (2.0 * math.pi / k) * math.tanh(k * depth)
 
 
@@ -273,3 +277,22 @@ def stokes_layer(z, delta: float) -> np.ndarray:
     omega). Returns F: |F| is the amplitude over U0, arg F the lead over the free stream."""
     zeta = np.asarray(z, dtype=np.float64) / delta
     return 1.0 - np.exp(-(1.0 + 1.0j) * zeta)
+
+
+def progressive_bed_streaming(height: float, omega: float, k: float, depth: float
+                              ) -> tuple[float, float]:
+    """(Eulerian, Lagrangian) mean velocity at the edge of the bed's boundary layer under a
+    linear progressive wave (Longuet-Higgins 1953): (3/4) U^2 k / omega and (5/4) U^2 k /
+    omega, U = a omega / sinh(k d) the near-bed orbital amplitude; the difference is the Stokes
+    drift at the bed. Independent of the viscosity, for a layer thin beside the depth."""
+    u_bed = 0.5 * height * omega / math.sinh(k * depth)
+    base = u_bed * u_bed * k / omega
+    return 0.75 * base, 1.25 * base
+
+
+def stokes_drift(s, height: float, omega: float, k: float, depth: float) -> np.ndarray:
+    """The Stokes drift of a linear progressive wave at height s above the bed:
+    a^2 omega k cosh(2 k s) / (2 sinh^2(k d))."""
+    a = 0.5 * height
+    return (a * a * omega * k * np.cosh(2.0 * k * np.asarray(s, dtype=np.float64))
+            / (2.0 * math.sinh(k * depth) ** 2))

@@ -465,12 +465,22 @@ class Forcing(_Model):
     period: Annotated[float, Strict(), Field(gt=0, le=3600)]  # s
 
 
+class InitialWave(_Model):
+    """A periodic flume started from a linear progressive wave travelling towards +x: surface
+    a cos(k (x - x0)) with its velocity and pressure from linear theory (`csph validate
+    progressive_streaming`). Its wavelength is the period over `wave_lengths`; its wave period
+    follows from the dispersion relation."""
+    height: Pos  # m, crest to trough
+    wave_lengths: Annotated[int, Strict(), Field(ge=1, le=100)] = 1  # in the period
+
+
 class Case(_Model):
     name: Str
     gravity: Pos = 9.81
     fluid: Fluid
     geometry: Geometry
     forcing: Forcing | None = None
+    initial_wave: InitialWave | None = None
     sph: SPH = Field(default_factory=SPH)
     time: Time
     output: Output = Field(default_factory=Output)
@@ -490,6 +500,21 @@ class Case(_Model):
                 and self.geometry.wavemaker is None):
             raise _fail("needs geometry.wavemaker: its period sets the averaging window",
                         key="analysis.steady_streaming")
+        return self
+
+    @model_validator(mode="after")
+    def _initial_wave_in_a_periodic_flume(self) -> Case:
+        if self.initial_wave is None:
+            return self
+        if self.geometry.periodic != "x":
+            raise _fail("needs geometry.periodic: x (the wave runs round the period)",
+                        key="initial_wave")
+        if self.fluid.depth is None or self.fluid.blocks:
+            raise _fail("needs fluid.depth and no fluid.blocks (the wave rides on still "
+                        "water)", key="initial_wave")
+        if self.fluid.settle is not None:
+            raise _fail("a relaxed start would damp the wave's velocities",
+                        key="fluid.settle", allowed="no settle with initial_wave")
         return self
 
     @field_validator("name")

@@ -154,7 +154,7 @@ class Model:
     def __init__(self, fluid_x, fluid_z, fluid_surface, fixed, paddle_xz, box, physics: Physics,
                  paddle: Paddle | None = None, normals=None, wall_distance=None,
                  period: tuple[float, float] | None = None,
-                 forcing: tuple[float, float] | None = None):
+                 forcing: tuple[float, float] | None = None, fluid_velocity=None):
         self.physics = ph = physics
         self.paddle = paddle
         nf, nb, npd = fluid_x.size, fixed.shape[0], paddle_xz.shape[0]
@@ -166,6 +166,8 @@ class Model:
         S[XR], S[ZR] = S[X], S[Z]
         S[KIND, :nf], S[KIND, nf:nf + nb], S[KIND, nf + nb:] = FLUID, FIXED, PADDLE
         S[ID] = np.arange(n)
+        if fluid_velocity is not None:  # (u, w) of the fluid at t = 0; else at rest
+            S[U, :nf], S[W, :nf] = fluid_velocity
         # hydrostatic start: p = rho0 g (surface - z), rho from eq. (9) inverted
         p0 = ph.rho_ref * ph.gravity * np.maximum(fluid_surface - fluid_z, 0.0)
         S[RHO] = ph.rho_ref

@@ -31,6 +31,7 @@ import numpy as np
 from ..case import Case
 from ..case.schema import WALL_GAUGES
 from . import geometry as geo
+from .initial_wave import WaveStart, lay_wave, wave_fields, wave_start
 from .layers import layered_boundary
 from .wall_gauges import WallGauge, resolve_wall_gauges
 
@@ -67,6 +68,10 @@ class Scene:
     fixed_wall_distance: np.ndarray | None = None
     paddle_normals: np.ndarray | None = None
     paddle_wall_distance: np.ndarray | None = None
+    # initial_wave: the fluid's velocities at t = 0 (else at rest) and the wave's parameters
+    fluid_u: np.ndarray | None = None
+    fluid_w: np.ndarray | None = None
+    initial_wave: WaveStart | None = None
 
     @property
     def n_fluid(self) -> int:
@@ -139,9 +144,18 @@ def build_scene(case: Case) -> Scene:
     if fx.size == 0:
         raise SceneError("fluid: no fluid particle fits inside the walls (check fluid.depth / "
                          "fluid.blocks against geometry.walls; walls must rise above the water)")
+    wave = None
+    if case.initial_wave is not None:
+        wave, bed = _initial_wave(case, wall_segs, period, still)
+        fx, fz, surf = lay_wave(fx, fz, period[0], bed, wave, dx)
     if case.fluid.jitter > 0.0:
         fx, fz = _jittered(fx, fz, surf, case.fluid.jitter * dx,
                            np.concatenate([segments, paddle_seg]), bw_poly, dx, gap)
+
+    velocity = {}
+    if wave is not None:
+        surf, fu, fw = wave_fields(fx, fz, period[0], bed, wave)
+        velocity = {"fluid_u": fu, "fluid_w": fw}
 
     facing = -1.0 if getattr(wm, "facing", "+x") == "-x" else 1.0
     walls, pad, rows = layered_boundary(wall_segs, face_and_crest, bw_poly, paddle_seg, facing,
@@ -158,14 +172,29 @@ def build_scene(case: Case) -> Scene:
     top = max(zmax, z_wet)  # a periodic flume's bed line lies below its water
     box = (xmin - margin, xmax + margin, zmin - margin, top + max(margin, 0.5 * (top - zmin)))
     _check_gauges(case, box)
-    wave_height = _wave_height(case, still)
+    wave_height = _wave_height(case, still) if wave is None else wave.height
     scene = Scene(spacing=dx, fluid_x=fx, fluid_z=fz, fluid_surface=surf, fixed=fixed,
                   paddle=paddle, box=box, segments=segments, leak_lines=rows, still_level=still,
                   wave_height=wave_height, breakwater=bw_poly, period=period,
-                  **boundary_rows)
+                  initial_wave=wave, **velocity, **boundary_rows)
     if case.gauges is not None and any(g.kind in WALL_GAUGES for g in case.gauges.points):
         scene.wall_gauges = resolve_wall_gauges(case, scene, _scene_error)
     return scene
+
+
+def _initial_wave(case: Case, wall_segs, period, still):
+    """The wave of `initial_wave` (scene/initial_wave.py) and the bed's level under it."""
+    beds = np.concatenate([wall_segs[:, 1], wall_segs[:, 3]])
+    if np.ptp(beds) > 1e-9:
+        raise SceneError("initial_wave: the bed must be flat (geometry.walls one level line); "
+                         f"it runs from z = {beds.min():g} to {beds.max():g}")
+    bed = float(beds[0])
+    iw = case.initial_wave
+    try:
+        wave = wave_start(iw.height, iw.wave_lengths, period[1], still - bed, case.gravity)
+    except ValueError as err:
+        raise SceneError(str(err)) from None
+    return wave, bed
 
 
 def _scene_error(key: str, message: str):

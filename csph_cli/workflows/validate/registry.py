@@ -146,6 +146,13 @@ def _stokes(r: Request) -> Path:
     return r.out / "report.md"
 
 
+def _progressive(r: Request) -> Path:
+    from .progressive import run_progressive
+
+    run_progressive(r.out, spacing=r.spacing, sph=r.sph, echo=r.echo)
+    return r.out / "report.md"
+
+
 _RUN = frozenset({"spacing", "end", "scheme", "set"})
 VALIDATIONS: dict[str, Validation] = {v.name: v for v in (
     Validation("zhang2001", "the paper's standing wave at a wall against Zhang et al. 2001 and "
@@ -174,4 +181,7 @@ VALIDATIONS: dict[str, Validation] = {v.name: v for v in (
     Validation("stokes", "Stokes' second problem: the oscillating layer over a bed, each wall "
                "treatment, against the exact solution", frozenset({"spacing", "set"}), _stokes,
                schemes=("modern",)),
+    Validation("progressive_streaming", "the mean flow under a progressive wave in a "
+               "periodic flume, Eulerian and Lagrangian, against Longuet-Higgins",
+               frozenset({"spacing", "set"}), _progressive, schemes=("modern",)),
 )}
