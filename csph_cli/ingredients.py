@@ -115,6 +115,19 @@ def _guard(r0, sph, run):
     return (r0 * run.spacing if mdbc else 0.0,)
 
 
+# Dalrymple & Rogers (2006): nu_t = (C_s dx)^2 |S| and the isotropic part (2/3) C_I dx^2 |S|^2
+SPS_SMAGORINSKY_CS = 0.12
+SPS_BLIN_CI = 0.0066
+VISCOSITY_WORDS = ("artificial", "laminar", "laminar_sps")
+
+
+def _viscosity(v, sph, run):
+    sps = v == "laminar_sps"
+    return (float(VISCOSITY_WORDS.index(v)),
+            (SPS_SMAGORINSKY_CS * run.spacing) ** 2 if sps else 0.0,
+            2.0 / 3.0 * SPS_BLIN_CI * run.spacing ** 2 if sps else 0.0)
+
+
 def _density_range(band, sph, run):
     lo, hi = band
     return (lo * run.rho_ref, hi * run.rho_ref, hi - 1.0)
@@ -132,10 +145,13 @@ INGREDIENTS = (
                "Physics.c_ref -> C_REF, B_TAIT: eos.equation_of_state, the time step"),
     Ingredient("gamma", Number(0.0, above=True), 7.0, 7.0, "the Tait exponent, eq. (9)",
                "GAMMA: eos.tait_pressure", params=("GAMMA",)),
-    Ingredient("viscosity", Choice(("artificial", "laminar")), "artificial", "laminar",
-               "Monaghan's artificial viscosity, eqs. (5)-(7), or the laminar term",
-               "VISCOSITY: viscosity.momentum_pair (artificial_viscosity_pair or "
-               "laminar_viscosity)", params=("VISCOSITY",)),
+    Ingredient("viscosity", Choice(VISCOSITY_WORDS), "artificial",
+               "laminar", "Monaghan's artificial viscosity, eqs. (5)-(7), the laminar term, or "
+               "the laminar term and the sub-particle-scale (Smagorinsky) stress",
+               "VISCOSITY, SPS_SMAGORINSKY, SPS_BLIN: viscosity.momentum_pair "
+               "(artificial_viscosity_pair or laminar_viscosity), turbulence.sps_stress and "
+               "turbulence.sps_pair", params=("VISCOSITY", "SPS_SMAGORINSKY", "SPS_BLIN"),
+               write=_viscosity),
     Ingredient("alpha", Number(0.0), 0.01, 0.01, "artificial viscosity alpha, eq. (6)",
                "ALPHA: terms.artificial_viscosity, viscosity.artificial_viscosity_pair",
                params=("ALPHA",)),

@@ -16,6 +16,7 @@ from csph_cli.model.eos import equation_of_state_all
 from csph_cli.model.loads import boundary_reactions
 from csph_cli.model.rates import compute_rates
 from csph_cli.model.rates_modern import compute_rates_modern
+from csph_cli.model.turbulence import sps_stress
 from csph_cli.run.assemble import build_model
 from csph_cli.run.runner import run_case
 from csph_cli.scene import SceneError, build_scene
@@ -75,7 +76,8 @@ def test_lennard_jones_reactions_match_eq_10_summed_by_brute_force():
 @pytest.mark.parametrize("sph", [{}, {"viscosity": "artificial", "alpha": 0.3},
                                  {"boundary": "dynamic"}, {"boundary": "dynamic",
                                                            "mdbc_guard": 0.0},
-                                 {"scheme": "paper"}])
+                                 {"scheme": "paper"},
+                                 {"viscosity": "laminar_sps", "nu": 1e-3}])
 def test_reactions_are_what_the_boundary_exerts_on_the_fluid(sph):
     """Fluid-fluid pair forces cancel, so the fluid's momentum rate less gravity is the
     boundary's force on it: the reactions summed over every boundary particle are its
@@ -86,6 +88,8 @@ def test_reactions_are_what_the_boundary_exerts_on_the_fluid(sph):
     if case.sph.is_paper:
         compute_rates(S, m.n, m.prm, m.cstart)
     else:
+        if case.sph.viscosity == "laminar_sps":
+            sps_stress(S, m.n, m.prm, m.cstart)
         compute_rates_modern(S, m.n, m.prm, m.cstart)
     ids = S[st.ID, S[st.KIND] != st.FLUID].astype(np.int64)
     out = m.load_sampler(ids)()

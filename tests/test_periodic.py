@@ -203,8 +203,9 @@ def test_the_initial_wave_runs_towards_plus_x_at_its_celerity(tmp_path):
     from csph_cli.analysis.standing import harmonic_fit
 
     xs = (0.01, 0.51)
-    case = wave_case(tmp_path, spacing=0.02, end=1.4, gauges=[{"name": f"e{i}", "kind": "surface", "x": x}
-                                                 for i, x in enumerate(xs)])
+    case = wave_case(tmp_path, spacing=0.02, end=1.4,
+                     gauges=[{"name": f"e{i}", "kind": "surface", "x": x}
+                             for i, x in enumerate(xs)])
     run = run_case(case, progress=False)
     assert run.summary["status"] == "ok"
     import xarray as xr

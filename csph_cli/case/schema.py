@@ -300,12 +300,12 @@ class _SPHRules(_Model):
                         "boundary: mdbc the paddle has it already", key="paddle_boundary",
                         got=self.paddle_boundary, allowed="same, or mdbc with boundary: dynamic")
         if self.mdbc_velocity == "no_slip" and not (
-                self.viscosity == "laminar"
+                self.viscosity in ("laminar", "laminar_sps")
                 and (self.boundary == "mdbc" or self.paddle_boundary == "mdbc")):
             raise _fail("no_slip is the velocity mDBC particles show the laminar term",
                         key="mdbc_velocity", got=self.mdbc_velocity,
-                        allowed="zero, or no_slip with viscosity: laminar and mDBC walls or "
-                        "paddle")
+                        allowed="zero, or no_slip with viscosity: laminar (or laminar_sps) and "
+                        "mDBC walls or paddle")
         if self.boundary_layers is None:
             # enough rows to fill the kernel's support 2h behind a wall
             self.boundary_layers = (1 if self.boundary == "lennard_jones"

@@ -30,12 +30,35 @@ from .params import (
     R2_SOFTENING,
     SIGMA_K,
     VISCOSITY,
-    VISCOSITY_LAMINAR,
+    VISCOSITY_ARTIFICIAL,
+    VISCOSITY_LAMINAR_SPS,
     WALL_VISCOSITY,
     H,
 )
-from .state import FLUID, ID, KIND, MASS, NX, NZ, PADDLE, RETIRED, RHO, UV, WV, C, P, U, W, X, Z
+from .state import (
+    FLUID,
+    ID,
+    KIND,
+    MASS,
+    NX,
+    NZ,
+    PADDLE,
+    RETIRED,
+    RHO,
+    TXX,
+    TXZ,
+    TZZ,
+    UV,
+    WV,
+    C,
+    P,
+    U,
+    W,
+    X,
+    Z,
+)
 from .terms import lennard_jones_factor
+from .turbulence import sps_pair
 from .viscosity import artificial_viscosity_pair, laminar_viscosity, momentum_pair
 
 
@@ -56,7 +79,8 @@ def boundary_reactions(S, n, prm, cstart, wanted, out):
     guard2 = guard_r0 * guard_r0
     c_ref = prm[C_REF]
     paddle_mdbc = prm[PADDLE_BOUNDARY] > 0.0
-    laminar = int(prm[VISCOSITY]) == VISCOSITY_LAMINAR
+    laminar = int(prm[VISCOSITY]) != VISCOSITY_ARTIFICIAL
+    sps = int(prm[VISCOSITY]) == VISCOSITY_LAMINAR_SPS
     no_slip = int(prm[MDBC_VELOCITY]) == MDBC_VELOCITY_NO_SLIP
     nu, wall_visc = prm[NU], prm[WALL_VISCOSITY]
     reach = int(prm[CELL_REACH])
@@ -116,6 +140,11 @@ def boundary_reactions(S, n, prm, cstart, wanted, out):
                             du, dw = S[U, a] - S[UV, b], S[W, a] - S[WV, b]
                         fx -= m_a * (s * dx + sv * du)
                         fz -= m_a * (s * dz + sv * dw)
+                        if sps:  # tau is zero at the boundary particle
+                            tx, tz = sps_pair(S[MASS, b], S[TXX, a] / rho_a, S[TXZ, a] / rho_a,
+                                              S[TZZ, a] / rho_a, 0.0, 0.0, 0.0, grad_f, dx, dz)
+                            fx -= m_a * tx
+                            fz -= m_a * tz
                     else:
                         pi_ab = wall_visc * artificial_viscosity_pair(
                             du * dx + dw * dz, inv_r2e, h, rho_a, rho_b, S[C, a], S[C, b], alpha,

@@ -34,6 +34,8 @@ from .params import (
     SHEPARD_EVERY,
     SHEPARD_FORM,
     SHIFT_A,
+    VISCOSITY,
+    VISCOSITY_LAMINAR_SPS,
 )
 from .rates_modern import compute_rates_modern
 from .shepard import shepard_filter, shepard_filter_hydrostatic
@@ -47,6 +49,7 @@ from .symplectic import (
     symplectic_correct,
     symplectic_predict,
 )
+from .turbulence import sps_stress
 
 PREDICTOR_CORRECTOR, SYMPLECTIC, PEC = (INTEGRATOR_PREDICTOR_CORRECTOR, INTEGRATOR_SYMPLECTIC,
                                       INTEGRATOR_PEC)
@@ -56,12 +59,15 @@ ROWS_PEC = PADDLE_POWER + 1  # through the rates, the dt bound and the paddle po
 
 @serial
 def prepare_rates(S, n, prm, cstart):
-    """What the gather reads besides the state: mDBC densities, the renormalised gradient."""
+    """What the gather reads besides the state: mDBC densities, the renormalised gradient,
+    the sub-particle-scale stress."""
     if int(prm[BOUNDARY]) == BOUNDARY_MDBC or prm[PADDLE_BOUNDARY] > 0.0:
         mdbc_density(S, n, prm, cstart)
         boundary_state(S, n, prm)
     if int(prm[DIFFUSION]) == DIFFUSION_ANTUONO:
         renormalised_density_gradient(S, n, prm, cstart)
+    if int(prm[VISCOSITY]) == VISCOSITY_LAMINAR_SPS:  # after mDBC's ghost velocities
+        sps_stress(S, n, prm, cstart)
 
 
 @serial

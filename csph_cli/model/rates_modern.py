@@ -51,7 +51,8 @@ from .params import (
     SHIFT_A,
     SIGMA_K,
     VISCOSITY,
-    VISCOSITY_LAMINAR,
+    VISCOSITY_ARTIFICIAL,
+    VISCOSITY_LAMINAR_SPS,
     WALL_VISCOSITY,
     XSPH,
     H,
@@ -76,6 +77,9 @@ from .state import (
     PR2,
     RETIRED,
     RHO,
+    TXX,
+    TXZ,
+    TZZ,
     UV,
     VOL,
     VX,
@@ -92,6 +96,7 @@ from .terms import (
     lennard_jones_factor,
     xsph_term,
 )
+from .turbulence import sps_pair
 from .viscosity import artificial_viscosity_pair, laminar_viscosity, momentum_pair
 
 
@@ -112,7 +117,8 @@ def compute_rates_modern(S, n, prm, cstart):
     guard_r0 = prm[GUARD_R0]  # the contact guard of mDBC particles (contact_guard_factor)
     guard = guard_r0 > 0.0
     guard2 = guard_r0 * guard_r0
-    laminar = int(prm[VISCOSITY]) == VISCOSITY_LAMINAR
+    laminar = int(prm[VISCOSITY]) != VISCOSITY_ARTIFICIAL
+    sps = int(prm[VISCOSITY]) == VISCOSITY_LAMINAR_SPS
     no_slip = int(prm[MDBC_VELOCITY]) == MDBC_VELOCITY_NO_SLIP
     nu = prm[NU]
     wall_visc = prm[WALL_VISCOSITY]
@@ -165,6 +171,9 @@ def compute_rates_modern(S, n, prm, cstart):
         divr = 0.0
         gra_x, gra_z = S[GRX, a], S[GRZ, a]
         pr2_a = S[PR2, a]
+        txx_a = txz_a = tzz_a = 0.0
+        if sps:  # tau_a / rho_a^2
+            txx_a, txz_a, tzz_a = S[TXX, a] / rho_a, S[TXZ, a] / rho_a, S[TZZ, a] / rho_a
         for jz in range(iz - reach, iz + reach + 1):
             for seg in range(segments):
                 first, last, shift = row_segment(cstart, prm, ix, jz, reach, seg)
@@ -225,6 +234,12 @@ def compute_rates_modern(S, n, prm, cstart):
                         else:
                             fx = s * dx + sv * du
                             fz = s * dz + sv * dw
+                        if sps:
+                            tx, tz = sps_pair(m_b, txx_a, txz_a, tzz_a, S[TXX, b] / rho_b,
+                                              S[TXZ, b] / rho_b, S[TZZ, b] / rho_b, grad_f, dx,
+                                              dz)
+                            fx += tx
+                            fz += tz
                     else:
                         pi_ab = artificial_viscosity_pair(vdotr, inv_r2e, h, rho_a, rho_b, c_a,
                                                           S[C, b], alpha, beta)

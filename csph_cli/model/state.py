@@ -33,7 +33,9 @@ GRX, GRZ, CGX, CGZ, DIVR = range(31, 36)
 # the velocity an mDBC particle shows the laminar term under `mdbc_velocity: no_slip`: its
 # ghost node's mirrored, so that the water's velocity goes to the wall's at the wall's face
 UV, WV = range(36, 38)
-NFIELDS = 38
+# the sub-particle-scale stress over the density, tau / rho (xx, xz, zz), of `laminar_sps`
+TXX, TXZ, TZZ = range(38, 41)
+NFIELDS = 41
 
 
 def new_state(n: int) -> np.ndarray:

@@ -74,6 +74,8 @@ def matrix(quick: bool) -> list[tuple[str, str, dict]]:
             ("zhang_H0.18", "extreme: overtopped wall", zhang(0.065, 2.0, height=0.18)),
             ("dambreak_wall", "extreme: impact on the far wall", dambreak(0.05, 1.0)),
             ("sloshing", "extreme: large-amplitude sloshing", sloshing(0.05, 1.0)),
+            ("dambreak_sps", "extreme: the impact with the SPS turbulence closure",
+             dambreak(0.05, 1.0, viscosity="laminar_sps")),
         ]
     return [
         ("still_long", "stiff: a long still-tank run", still_tank(0.02, 10.0)),
@@ -91,6 +93,10 @@ def matrix(quick: bool) -> list[tuple[str, str, dict]]:
         ("slope_breaking", "extreme: H 0.12 m (2x) breaking on the 2:1 slope",
          slope_breaking(0.02, 12.0)),
         ("sloshing", "extreme: large-amplitude sloshing", sloshing(0.02, 4.0)),
+        ("dambreak_sps", "extreme: the dam break with the SPS turbulence closure",
+         dambreak(0.02, 2.0, viscosity="laminar_sps")),
+        ("slope_breaking_sps", "extreme: breaking on the 2:1 slope with the SPS closure",
+         slope_breaking(0.02, 12.0, viscosity="laminar_sps")),
     ]
 
 

@@ -45,6 +45,9 @@ NEAR_BED = DEPTH / 3
 ROWS = {"modern": {}, "modern, no_slip": {"mdbc_velocity": "no_slip"},
         "paper": {"scheme": "paper"}}
 GOAL = 0.10  # within 10 % of Longuet-Higgins (issue 26)
+# a wave that has lost more than half its height by the window's end carries no streaming to
+# judge (the paper's scheme damps a free wave so): its row is reported, not judged
+KEPT = 0.5
 
 
 def wave() -> tuple[float, float]:
@@ -130,7 +133,12 @@ def lagrangian_mean(run_dir: Path, period: float, spacing: float,
         counts = np.bincount(row[ok], minlength=bins)
         per.append(np.where(counts > 0, sums / np.maximum(counts, 1), np.nan))
     per = np.array(per)
-    return np.nanmean(per, axis=0), np.nanstd(per, axis=0, ddof=1) / math.sqrt(per.shape[0])
+    seen = np.isfinite(per).sum(axis=0)  # the bins above the crests hold nobody
+    mean, se = np.full(bins, np.nan), np.full(bins, np.nan)
+    ok = seen >= 2
+    mean[ok] = np.nanmean(per[:, ok], axis=0)
+    se[ok] = np.nanstd(per[:, ok], axis=0, ddof=1) / np.sqrt(seen[ok])
+    return mean, se
 
 
 def measure(run_dir: Path, spacing: float) -> dict:
@@ -154,7 +162,7 @@ def measure(run_dir: Path, spacing: float) -> dict:
                          / np.sum(drift[interior] ** 2)) if interior.size else math.nan
     return {
         "run": str(run_dir), "spacing": spacing, "period": period, "wavenumber": k,
-        "wave": amp, "edge_z": float(z[edge]),
+        "wave": amp, "judged": amp["a_last"] >= KEPT * amp["a_start"], "edge_z": float(z[edge]),
         "eulerian_edge": float(u_e[edge]), "eulerian_edge_se": float(u_e_se[edge]),
         "eulerian_theory": e_theory, "eulerian_ratio": float(u_e[edge] / e_theory),
         "lagrangian_edge": float(u_l[edge]), "lagrangian_edge_se": float(u_l_se[edge]),
@@ -172,8 +180,11 @@ HEADER = ["walls", "dx", "a (m), first .. last", "edge z (m)", "u_E (mm/s)", "u_
 
 def _row(name: str, m: dict) -> list:
     w = m["wave"]
-    return [name, m["spacing"], f"{w['a']:.4f} ({w['a_first']:.4f} .. {w['a_last']:.4f})",
-            f"{m['edge_z']:.3f}",
+    wave = f"{w['a']:.4f} ({w['a_first']:.4f} .. {w['a_last']:.4f})"
+    if not m["judged"]:
+        return [name, m["spacing"], wave, "the wave decayed: not judged", "", "", "", "", "",
+                f"{m['wall_time_s']:.0f}"]
+    return [name, m["spacing"], wave, f"{m['edge_z']:.3f}",
             f"{1e3 * m['eulerian_edge']:.2f} +- {1e3 * m['eulerian_edge_se']:.2f}",
             f"{m['eulerian_ratio']:.2f}",
             f"{1e3 * m['lagrangian_edge']:.2f} +- {1e3 * m['lagrangian_edge_se']:.2f}",
@@ -220,7 +231,9 @@ def run_progressive(out: Path, spacing: float | None = None, sph: dict | None = 
         results[name] = m
         echo(f"{name}: u_E {1e3 * m['eulerian_edge']:.2f} mm/s ({m['eulerian_ratio']:.2f} of "
              f"3/4), u_L {1e3 * m['lagrangian_edge']:.2f} mm/s ({m['lagrangian_ratio']:.2f} "
-             f"of 5/4) at z {m['edge_z']:.3f} m")
+             f"of 5/4) at z {m['edge_z']:.3f} m"
+             + ("" if m["judged"] else "; the wave decayed to "
+                f"{m['wave']['a_last'] / m['wave']['a_start']:.2f} of its start: not judged"))
     rows = [_row(name, m) for name, m in results.items()]
     echo(text_table(HEADER, rows))
     fig = _figure(results, out)
@@ -229,7 +242,7 @@ def run_progressive(out: Path, spacing: float | None = None, sph: dict | None = 
               "spacing": spacing, "depth": DEPTH, "length": LENGTH, "height": HEIGHT,
               "period": 2.0 * math.pi / omega, "window_periods": [FROM, PERIODS],
               "sph_set": sph or {}, "goal": GOAL,
-              "met": {n: abs(m["eulerian_ratio"] - 1.0) <= GOAL
+              "met": {n: m["judged"] and abs(m["eulerian_ratio"] - 1.0) <= GOAL
                       and abs(m["lagrangian_ratio"] - 1.0) <= GOAL for n, m in results.items()},
               "runs": results, "figures": [fig]}
     write_json(out / "validation.json", result)
@@ -238,6 +251,7 @@ def run_progressive(out: Path, spacing: float | None = None, sph: dict | None = 
         __doc__.split("\n\n", 1)[1].strip(), "",
         f"Wave: T {2 * math.pi / omega:.3f} s, kd {k * DEPTH:.3f}, ka at the start "
         f"{0.5 * k * HEIGHT:.3f}. u_E, u_L: at the edge row; a: the window's; the theory with "
-        f"that a. Goal: within {100 * GOAL:g} % of both forms.", "",
+        f"that a. Goal: within {100 * GOAL:g} % of both forms. A row whose wave is below "
+        f"{KEPT:g} of its start by the window's end is not judged.", "",
         markdown_table(HEADER, rows), "", f"![profiles]({fig})", ""]))
     return result
