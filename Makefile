@@ -51,7 +51,7 @@ bench: $(VENV)/.installed
 
 # the paper's validation at its spacing, both schemes side by side; the error-against-run-time
 # sweep, the still tank, the propagation and dam-break validations of the paper's scheme; the
-# walls' of the default (about 55 minutes on 2 cores)
+# walls' of the default, Stokes' layer and the progressive wave's mean flow (about an hour on 2 cores)
 VALIDATE_SPACINGS ?= 0.04,0.03,0.02
 validate: $(VENV)/.installed
 	$(BIN)/csph validate zhang2001 --scheme paper,modern
@@ -61,6 +61,7 @@ validate: $(VENV)/.installed
 	$(BIN)/csph validate dambreak --scheme paper
 	$(BIN)/csph validate loads
 	$(BIN)/csph validate stokes
+	$(BIN)/csph validate progressive_streaming
 
 # the absorbing paddle and the damping zone (3 runs, about 20 min on one core), and the vertical
 # wall's bed streaming against Longuet-Higgins, both schemes (2 runs, about 40 min on 2 cores)

@@ -30,6 +30,7 @@ nav:
       - Dam breaks: verification/dambreak.md
       - Absorbing paddle: verification/absorption.md
       - Stokes' second problem: verification/stokes.md
+      - Progressive-wave streaming: verification/progressive_streaming.md
       - Steady streaming: verification/streaming.md
       - Walls and loads: verification/loads.md
       - Stability: verification/stability.md

@@ -164,3 +164,18 @@ def test_wavemaker_force_tends_to_the_long_wave_pressure_and_converges_in_modes(
     assert np.allclose(omega2 + 9.81 * kn * np.tan(kn * 0.65), 0.0, atol=1e-8)
     assert np.all((kn * 0.65 > (np.arange(1, 6) - 0.5) * math.pi)
                   & (kn * 0.65 < np.arange(1, 6) * math.pi))
+
+
+def test_progressive_bed_streaming_less_its_eulerian_part_is_the_stokes_drift_at_the_bed():
+    from csph_cli.analysis.theory import progressive_bed_streaming, stokes_drift
+
+    height, k, depth = 0.05, math.pi, 0.3
+    omega = math.sqrt(9.81 * k * math.tanh(k * depth))
+    euler, lagrange = progressive_bed_streaming(height, omega, k, depth)
+    u_bed = 0.5 * height * omega / math.sinh(k * depth)
+    assert euler == pytest.approx(0.75 * u_bed ** 2 * k / omega)
+    assert lagrange - euler == pytest.approx(float(stokes_drift(0.0, height, omega, k, depth)))
+    # at the surface: a^2 omega k cosh(2 k d) / (2 sinh^2 k d)
+    a = 0.5 * height
+    assert float(stokes_drift(depth, height, omega, k, depth)) == pytest.approx(
+        a * a * omega * k * math.cosh(2 * k * depth) / (2 * math.sinh(k * depth) ** 2))

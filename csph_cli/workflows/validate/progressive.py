@@ -3,7 +3,7 @@ bed, Eulerian and Lagrangian, against Longuet-Higgins (1953).
 
 A periodic flume one wave length long (`geometry.periodic: x`, L 2 m, d 0.3 m) is started from
 a linear wave (`initial_wave`, H 0.05 m, kd 0.94), no paddle, no wall across it. Over the
-window (periods FROM .. PERIODS) it measures:
+window (the last 10 of 16 periods) it measures:
 - the wave: the first harmonic of a row of surface gauges, period by period; a = sqrt(<a_i^2>)
   over the window (the streaming goes as a^2), and its decay;
 - the Eulerian mean: velocity gauges in columns across the period, time-mean per period,
