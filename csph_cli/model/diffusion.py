@@ -31,10 +31,13 @@ def hydrostatic_density_difference(rho_ref, g, b_tait, gamma, dz):
     et al. 2019), by its binomial series to x^5 instead of a pow per pair: x = rho0 g dz / B is
     below 0.01 within a kernel support (the sound speed is at least ten times the fastest
     flow), so the first neglected term is below 1e-10 of the result."""
-    x = rho_ref * g * dz / b_tait
+    # every factor but x is a constant of the run, which a gather computes once: no division
+    # is left per pair
+    x = (rho_ref * g / b_tait) * dz
     k = 1.0 / gamma
-    return rho_ref * k * x * (1.0 + (k - 1.0) * x / 2.0 * (
-        1.0 + (k - 2.0) * x / 3.0 * (1.0 + (k - 3.0) * x / 4.0 * (1.0 + (k - 4.0) * x / 5.0))))
+    return (rho_ref * k) * x * (1.0 + ((k - 1.0) * 0.5) * x * (
+        1.0 + ((k - 2.0) * (1.0 / 3.0)) * x * (1.0 + ((k - 3.0) * 0.25) * x * (
+            1.0 + ((k - 4.0) * 0.2) * x))))
 
 
 @kernel

@@ -27,8 +27,12 @@ _base = os.environ.get("NUMBA_CACHE_DIR") or str(Path.home() / ".cache" / "csph"
 numba.config.CACHE_DIR = str(Path(_base) / _model_source_hash())
 
 # fastmath is left off: float64 results must match the brute-force oracle to round-off and be
-# reproducible between serial and parallel runs.
-kernel = numba.njit(cache=True, inline="always")
-serial = numba.njit(cache=True)
-parallel = numba.njit(cache=True, parallel=True)
+# reproducible between serial and parallel runs. error_model="numpy": a float division by zero
+# gives IEEE inf or nan, which the run's stability watch diagnoses as any other blow-up, instead
+# of numba's check at every division and an exception from inside the compiled loop; the
+# arithmetic is the same.
+_flags = {"cache": True, "error_model": "numpy"}
+kernel = numba.njit(**_flags, inline="always")
+serial = numba.njit(**_flags)
+parallel = numba.njit(**_flags, parallel=True)
 prange = numba.prange

@@ -65,7 +65,8 @@ def wendland_grad_factor(q, h, sigma):
     finite as r -> 0 (dW/dr = -5 sigma q (1 - q/2)^3 / h)."""
     if q < 2.0:
         t = 1.0 - 0.5 * q
-        return -5.0 * sigma * t * t * t / (h * h)
+        # the constant apart, so that a gather computes it once, not a division per pair
+        return (-5.0 * sigma / (h * h)) * (t * t * t)
     return 0.0
 
 

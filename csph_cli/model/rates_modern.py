@@ -129,6 +129,7 @@ def compute_rates_modern(S, n, prm, cstart):
     reach = int(prm[CELL_REACH])
     segments = row_segments(prm)
     support2 = 4.0 * h * h
+    inv_h = 1.0 / h  # q = r / h by a product: a division less per pair
     for a in prange(n):
         kind_a = S[KIND, a]
         if kind_a == RETIRED:
@@ -206,7 +207,7 @@ def compute_rates_modern(S, n, prm, cstart):
                         if kind_b == PADDLE:
                             power += f * (dx * S[U, b] + dz * S[W, b])
                     r = math.sqrt(r2)
-                    q = r / h
+                    q = r * inv_h
                     grad_f = kernel_grad_factor(q, r, h, sigma, code)
                     m_b, rho_b, v_b = S[MASS, b], S[RHO, b], S[VOL, b]
                     du = ua - S[U, b]
