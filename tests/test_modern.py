@@ -654,3 +654,23 @@ def test_contact_guard_takes_out_the_closing_speed_of_a_particle_near_an_mdbc_wa
         assert az - az0 == pytest.approx((spring + damping) * ez[near], rel=1e-9)
     dt_largest = prm[pm.CFL] * m.physics.h / c0
     assert c0 / r0 * dt_largest < 1.0
+
+
+def test_the_bench_counts_the_pairs_a_gather_evaluates():
+    """`csph bench`'s pair count (cells.count_pairs) is the brute-force count of neighbours
+    within 2h of each fluid particle, and the search visits more candidates than that."""
+    from csph_cli.model.cells import count_pairs
+
+    _, m = tank(boundary="dynamic")
+    jitter(m)
+    S = m.S
+    out = np.zeros((2, m.n))
+    count_pairs(S, m.n, m.prm, m.cstart, out)
+    h = m.prm[pm.H]
+    live = S[st.KIND] != st.RETIRED
+    for a in np.flatnonzero(S[st.KIND] == st.FLUID):
+        r2 = (S[st.X] - S[st.X, a]) ** 2 + (S[st.Z] - S[st.Z, a]) ** 2
+        want = np.sum(live & (r2 < 4 * h * h)) - 1
+        assert out[1, a] == want
+        assert out[0, a] >= want
+    assert np.all(out[:, S[st.KIND] != st.FLUID] == 0)

@@ -13,7 +13,7 @@ that left the period back in at the other end as it bins it.
 """
 
 from .jit import kernel, parallel, prange, serial
-from .params import CELL, NCX, NCZ, PERIOD, XMIN, ZMIN
+from .params import CELL, CELL_REACH, NCX, NCZ, PERIOD, XMIN, ZMIN, H
 from .state import FLUID, KIND, N_CARRIED, RETIRED, X, Z
 
 
@@ -119,3 +119,32 @@ def sort_by_cell(S, S2, prm, cell_of, cursor, cstart, order, rows=N_CARRIED):
     n = S.shape[1]
     bin_particles(S, n, prm, cell_of, cursor, cstart, order)
     permute_carried(S, S2, order, n, rows)
+
+
+@parallel
+def count_pairs(S, n, prm, cstart, out):
+    """out[0, a], out[1, a]: the candidates a fluid particle's search visits and those within
+    the kernel's support 2h (what a gather evaluates); zero for the others. For `csph bench`."""
+    reach = int(prm[CELL_REACH])
+    support2 = 4.0 * prm[H] * prm[H]
+    segments = row_segments(prm)
+    for a in prange(n):
+        out[0, a] = 0.0
+        out[1, a] = 0.0
+        if S[KIND, a] != FLUID:
+            continue
+        xa, za = S[X, a], S[Z, a]
+        ix, iz = cell_coords(xa, za, prm)
+        seen = 0
+        near = 0
+        for jz in range(iz - reach, iz + reach + 1):
+            for seg in range(segments):
+                first, last, shift = row_segment(cstart, prm, ix, jz, reach, seg)
+                for b in range(first, last):
+                    seen += 1
+                    dx = xa + shift - S[X, b]
+                    dz = za - S[Z, b]
+                    if b != a and dx * dx + dz * dz < support2:
+                        near += 1
+        out[0, a] = seen
+        out[1, a] = near

@@ -17,7 +17,7 @@ from pathlib import Path
 import numba
 
 from ..case import case_from_dict
-from ..model.cells import bin_particles, permute_carried
+from ..model.cells import bin_particles, count_pairs, permute_carried
 from ..model.eos import equation_of_state
 from ..model.loop_modern import finish_densities, prepare_rates
 from ..model.rates import compute_rates
@@ -35,6 +35,55 @@ from ..scene import build_scene
 
 TANK_LENGTH, TANK_HEIGHT, COLUMN_WIDTH, COLUMN_HEIGHT = 4.0, 2.5, 1.0, 2.0
 PARTICLE_STEPS_PER_SIZE = 2e7
+# floating-point operations of one fluid-fluid pair of each scheme's gather, counted from the
+# code (a division and a square root count one each; docs/developer/performance.md lists them)
+FLOPS_PER_PAIR = {"paper": 62, "modern": 71}
+
+
+@numba.njit(fastmath=True, cache=True)
+def _fma_loop(y, reps):
+    a, b = 0.999999, 1e-7
+    for _ in range(reps):
+        for i in range(y.size):
+            y[i] = y[i] * a + b
+    return y[0]
+
+
+@numba.njit(cache=True)
+def _copy_loop(src, dst, reps):
+    for _ in range(reps):
+        for i in range(src.size):
+            dst[i] = src[i]
+    return dst[0]
+
+
+def core_peak() -> dict:
+    """This core's measured limits, one thread: the flop rate of a multiply-add loop over an
+    array in the first-level cache (vectorised; fastmath lets it fuse), and the bandwidth of a
+    copy far larger than the caches (bytes read + written)."""
+    import numpy as np
+
+    y = np.ones(256)
+    _fma_loop(y, 1)
+    reps = 200_000
+    t0 = time.perf_counter()
+    _fma_loop(y, reps)
+    flops = 2.0 * y.size * reps / (time.perf_counter() - t0)
+    src, dst = np.ones(8_000_000), np.zeros(8_000_000)
+    _copy_loop(src, dst, 1)
+    t0 = time.perf_counter()
+    _copy_loop(src, dst, 5)
+    bandwidth = 2 * 8.0 * src.size * 5 / (time.perf_counter() - t0)
+    return {"flops_per_s": flops, "copy_bytes_per_s": bandwidth}
+
+
+def pairs_per_evaluation(model) -> tuple[float, float]:
+    """(candidates, pairs within the support) that one rate evaluation's gather visits."""
+    import numpy as np
+
+    out = np.zeros((2, model.n))
+    count_pairs(model.S, model.n, model.prm, model.cstart, out)
+    return float(out[0].sum()), float(out[1].sum())
 
 
 def dambreak_case(n_particles: int, scheme: str = "modern") -> dict:
@@ -147,9 +196,15 @@ def bench_size(n_particles: int, steps: int | None = None, scheme: str = "modern
     split = phase_split(model, max(5, steps // 10))
     replay = sum(split.values())
     per_step = wall / steps
+    candidates, pairs = pairs_per_evaluation(model)
+    evaluations = 1 if model.physics.integrator == "pec" else 2
+    pairs_per_s = pairs * evaluations * steps / wall
     return {"particles": n, "n_fluid": model.n_fluid, "spacing": model.physics.spacing,
             "steps": steps, "wall_s": wall, "particle_steps_per_s": n * steps / wall,
-            "seconds_per_step": per_step,
+            "seconds_per_step": per_step, "evaluations_per_step": evaluations,
+            "candidates_per_evaluation": candidates, "pairs_per_evaluation": pairs,
+            "pairs_per_s": pairs_per_s,
+            "flops_per_s": pairs_per_s * FLOPS_PER_PAIR[scheme],
             # phases as fractions of the replayed step; the fused loop saves the call overheads
             "split_fraction": {k: v / replay for k, v in split.items()},
             "replay_over_fused": replay / per_step,
@@ -173,9 +228,13 @@ def run_bench(sizes, threads=None, steps=None, json_file=None, echo=print,
     counts = threads or sorted({1, numba.config.NUMBA_NUM_THREADS})
     echo(f"csph bench: dam break, scheme {', '.join(schemes)} (paper: 2 rate evaluations a "
          "step; modern: 1), float64")
+    peak = core_peak()
+    echo(f"this core, one thread: {peak['flops_per_s'] / 1e9:.1f} Gflop/s in a multiply-add "
+         f"loop, {peak['copy_bytes_per_s'] / 1e9:.1f} GB/s in a copy")
     echo(f"{'scheme':>7} {'threads':>7} {'particles':>10} {'steps':>6} {'wall s':>8} "
          f"{'p-steps/s':>10} "
-         f"{'ns/p-step':>9} {'cells':>6} {'rates':>6} {'integr':>6} {'B/part':>7}")
+         f"{'ns/p-step':>9} {'cells':>6} {'rates':>6} {'integr':>6} {'B/part':>7} "
+         f"{'pairs/s':>9} {'of peak':>7}")
     rows = []
     for scheme in schemes:
         for nt in counts:
@@ -190,8 +249,9 @@ def run_bench(sizes, threads=None, steps=None, json_file=None, echo=print,
                      f"{r['particle_steps_per_s']:>10.3g} "
                      f"{1e9 / r['particle_steps_per_s']:>9.0f} "
                      f"{f['cells']:>6.1%} {f['rates']:>6.1%} {f['integration']:>6.1%} "
-                     f"{r['peak_bytes_per_particle']:>7.0f}")
-    report = {"sizes": rows}
+                     f"{r['peak_bytes_per_particle']:>7.0f} {r['pairs_per_s']:>9.3g} "
+                     f"{r['flops_per_s'] / (nt * peak['flops_per_s']):>7.1%}")
+    report = {"sizes": rows, "core_peak": peak, "flops_per_pair": FLOPS_PER_PAIR}
     if len(counts) > 1:
         report["parallel_efficiency"] = efficiency(rows, counts)
         for e in report["parallel_efficiency"]:
