@@ -503,10 +503,12 @@ def test_cells_hold_exactly_their_particles():
     assert cs[0] == 0 and cs[-1] == m.n and np.all(np.diff(cs) >= 0)
     ix = np.clip(np.floor((S[st.X] - prm[pm.XMIN]) / cell).astype(int), 0, ncx - 1)
     iz = np.clip(np.floor((S[st.Z] - prm[pm.ZMIN]) / cell).astype(int), 0, ncz - 1)
-    want = np.where(S[st.KIND] == st.RETIRED, ncells, iz * ncx + ix)
-    for c in range(ncells + 1):
+    # boundary particles in slots 0 .. ncells - 1, the fluid in ncells .. 2 ncells - 1
+    slot = iz * ncx + ix + np.where(S[st.KIND] == st.FLUID, ncells, 0)
+    want = np.where(S[st.KIND] == st.RETIRED, 2 * ncells, slot)
+    for c in range(2 * ncells + 1):
         assert np.all(want[cs[c]:cs[c + 1]] == c), c
-    assert cs[ncells + 1] - cs[ncells] == 3  # the retired ones, in the virtual last cell
+    assert cs[2 * ncells + 1] - cs[2 * ncells] == 3  # the retired ones, in the virtual slot
     # ids are a permutation, and every carried field moved with its id
     assert sorted(S[st.ID].astype(int)) == list(range(m.n))
     for k, i in enumerate(S[st.ID]):

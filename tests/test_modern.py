@@ -325,9 +325,9 @@ def test_water_in_tension_behind_an_mdbc_wall_is_not_pulled_onto_it(behind):
     if behind:  # half a spacing below the bed's lowest row
         lowest = S[st.Z, S[st.KIND] == st.FIXED].min()
         S[st.Z, lone] = lowest - 0.5 * dx
-        m.sort()
-        S = m.S
-        lone = int(np.flatnonzero(S[st.KIND] == st.FLUID)[0])
+    m.sort()  # the retired to the slot that no search visits, as every step bins them
+    S = m.S
+    lone = int(np.flatnonzero(S[st.KIND] == st.FLUID)[0])
 
     def accel(rho):
         S[st.RHO, lone] = rho

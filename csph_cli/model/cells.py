@@ -1,15 +1,18 @@
 """Cell-linked list by counting sort, and the reordering of particles by cell.
 
 Cells are square, of side 2h / reach (reach 1: the kernel support; reach 2: half of it), numbered
-row by row: c = iz * ncx + ix. After `sort_by_cell`, the particles of cell c are the contiguous
-index range cstart[c] .. cstart[c + 1] - 1, so the cells ix-reach..ix+reach of one row are one
-range too: a neighbour search visits 2 reach + 1 ranges.
-Retired particles go to a last, virtual cell (index ncx * ncz) that nobody searches.
+row by row: c = iz * ncx + ix. The boundary particles and the fluid are binned apart, the
+boundary's first: boundary particles of cell c have the slot c, fluid particles the slot
+ncells + c. After `sort_by_cell`, the particles of slot k are the contiguous index range
+cstart[k] .. cstart[k + 1] - 1, so one kind's cells ix-reach..ix+reach of one row are one
+range too: a neighbour search visits 2 reach + 1 rows of two ranges, the boundary's and the
+fluid's (`row_segment`), and a gather that wants one kind visits its ranges alone.
+Retired particles go to a last, virtual slot (2 ncells) that nobody searches.
 
 Periodic in x (PERIOD > 0, `geometry.periodic: x`), the grid spans exactly one period, and the
 cells past one end of a row are those at the other end, their particles seen a period away: a
-search visits up to three ranges a row (`row_segment`), and `bin_particles` brings a particle
-that left the period back in at the other end as it bins it.
+search visits up to three ranges a row and kind (`row_segment`), and `bin_particles` brings a
+particle that left the period back in at the other end as it bins it.
 """
 
 from .jit import kernel, parallel, prange, serial
@@ -29,32 +32,46 @@ def cell_coords(x, z, prm):
 
 
 @kernel
-def row_span(cstart, prm, ix, jz, reach):
-    """The index range of the cells ix - reach .. ix + reach in cell row jz (empty off the grid)."""
-    ncx = int(prm[NCX])
-    if jz < 0 or jz >= int(prm[NCZ]):
-        return 0, 0
-    row = jz * ncx
-    return cstart[row + max(ix - reach, 0)], cstart[row + min(ix + reach, ncx - 1) + 1]
+def kind_segments(prm):
+    """How many ranges a search visits per cell row and kind: 1, or 3 periodic in x."""
+    return 3 if prm[PERIOD] > 0.0 else 1
 
 
 @kernel
 def row_segments(prm):
-    """How many ranges a search visits per cell row: 1, or 3 periodic in x."""
-    return 3 if prm[PERIOD] > 0.0 else 1
+    """How many ranges a search visits per cell row: those of the boundary, then the fluid's."""
+    return 2 * kind_segments(prm)
 
 
 @kernel
 def row_segment(cstart, prm, ix, jz, reach, seg):
     """Range `seg` of the cells ix - reach .. ix + reach in cell row jz, and the shift to add to
-    x_a before it meets the range's particles (once a range, not per pair): 0, those within the
-    grid; 1 and 2 (periodic in x), those past its left end (the row's last cells, a period to
-    the left: + PERIOD) and past its right end (its first cells, a period to the right:
-    - PERIOD). Empty off the grid or past no end."""
+    x_a before it meets the range's particles (once a range, not per pair). The first
+    kind_segments are the boundary particles', the rest the fluid's (`fluid_segment`); within a
+    kind: 0, those within the grid; 1 and 2 (periodic in x), those past its left end (the
+    row's last cells, a period to the left: + PERIOD) and past its right end (its first
+    cells, a period to the right: - PERIOD). Empty off the grid or past no end."""
+    per = kind_segments(prm)
+    if seg >= per:
+        return kind_segment(cstart, prm, ix, jz, reach, seg - per,
+                            int(prm[NCX]) * int(prm[NCZ]))
+    return kind_segment(cstart, prm, ix, jz, reach, seg, 0)
+
+
+@kernel
+def fluid_segment(seg, prm):
+    """Whether range `seg` of a row holds fluid particles (else boundary ones)."""
+    return seg >= kind_segments(prm)
+
+
+@kernel
+def kind_segment(cstart, prm, ix, jz, reach, seg, offset):
+    """row_segment within one kind, whose slots start at `offset` (0 boundary, ncells
+    fluid)."""
     ncx = int(prm[NCX])
     if jz < 0 or jz >= int(prm[NCZ]):
         return 0, 0, 0.0
-    row = jz * ncx
+    row = offset + jz * ncx
     if seg == 0:
         return (cstart[row + max(ix - reach, 0)], cstart[row + min(ix + reach, ncx - 1) + 1],
                 0.0)
@@ -78,7 +95,8 @@ def wrapped_x(x, prm):
 
 @serial
 def bin_particles(S, n, prm, cell_of, cursor, cstart, order):
-    """Counting sort: order[k] is the k-th particle by cell; cstart holds the cell ranges.
+    """Counting sort: order[k] is the k-th particle by kind (boundary, fluid, retired) and cell;
+    cstart holds the slots' ranges (2 ncells + 2 entries; cursor 2 ncells + 1).
     Periodic in x, a fluid particle that crossed an end of the period comes in at the other
     end first (its cell is where it is now)."""
     ncx = int(prm[NCX])
@@ -86,17 +104,18 @@ def bin_particles(S, n, prm, cell_of, cursor, cstart, order):
     periodic = prm[PERIOD] > 0.0
     cursor[:] = 0
     for i in range(n):
-        if S[KIND, i] == RETIRED:
-            c = ncells
+        kind = S[KIND, i]
+        if kind == RETIRED:
+            c = 2 * ncells
         else:
-            if periodic and S[KIND, i] == FLUID:
+            if periodic and kind == FLUID:
                 S[X, i] = wrapped_x(S[X, i], prm)
             ix, iz = cell_coords(S[X, i], S[Z, i], prm)
-            c = iz * ncx + ix
+            c = iz * ncx + ix + (ncells if kind == FLUID else 0)
         cell_of[i] = c
         cursor[c] += 1
     cstart[0] = 0
-    for c in range(ncells + 1):
+    for c in range(2 * ncells + 1):
         cstart[c + 1] = cstart[c] + cursor[c]
         cursor[c] = cstart[c]
     for i in range(n):

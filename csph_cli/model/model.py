@@ -223,8 +223,9 @@ class Model:
             if paddle.absorbing is not None:
                 self._set_absorber(paddle.absorbing, paddle.omega)
         ncells = ncx * ncz
-        self.cstart = np.zeros(ncells + 2, dtype=np.int64)
-        self._cursor = np.zeros(ncells + 1, dtype=np.int64)
+        # a slot per cell and kind (boundary, fluid) and the retired one (cells.py)
+        self.cstart = np.zeros(2 * ncells + 2, dtype=np.int64)
+        self._cursor = np.zeros(2 * ncells + 1, dtype=np.int64)
         self._cell_of = np.zeros(n, dtype=np.int64)
         self._order = np.zeros(n, dtype=np.int64)
         self.t = 0.0

@@ -10,7 +10,7 @@ divisions dominate the cost of a pair."""
 import math
 
 from .boundary_mdbc import contact_guard_factor, pressure_term_against_mdbc
-from .cells import cell_coords, row_segment, row_segments
+from .cells import cell_coords, fluid_segment, row_segment, row_segments
 from .diffusion import (
     antuono_diffusion,
     diffusion_factor,
@@ -144,11 +144,11 @@ def compute_rates_modern(S, n, prm, cstart):
             if dbc and not mdbc and not (paddle_mdbc and kind_a == PADDLE):
                 for jz in range(iz - reach, iz + reach + 1):
                     for seg in range(segments):
+                        if not fluid_segment(seg, prm):
+                            continue
                         first, last, shift = row_segment(cstart, prm, ix, jz, reach, seg)
                         xa_image = xa + shift  # as this range sees it
                         for b in range(first, last):
-                            if S[KIND, b] != FLUID:
-                                continue
                             dx = xa_image - S[X, b]
                             dz = za - S[Z, b]
                             r2 = dx * dx + dz * dz
@@ -179,23 +179,77 @@ def compute_rates_modern(S, n, prm, cstart):
             for seg in range(segments):
                 first, last, shift = row_segment(cstart, prm, ix, jz, reach, seg)
                 xa_image = xa + shift  # as this range sees it
+                if fluid_segment(seg, prm):
+                    # fluid neighbours: no test of a neighbour's kind (the cells hold them apart)
+                    for b in range(first, last):
+                        dx = xa_image - S[X, b]
+                        dz = za - S[Z, b]
+                        r2 = dx * dx + dz * dz
+                        if r2 >= support2 or b == a:
+                            continue
+                        r = math.sqrt(r2)
+                        q = r * inv_h
+                        grad_f = kernel_grad_factor(q, r, h, sigma, code)
+                        m_b, rho_b, v_b = S[MASS, b], S[RHO, b], S[VOL, b]
+                        du = ua - S[U, b]
+                        dw = wa - S[W, b]
+                        vdotr = du * dx + dw * dz
+                        inv_r2e = 1.0 / (r2 + eta2)
+                        drho += continuity_term(m_b, grad_f, du, dw, dx, dz)
+                        if diffusion > 0:
+                            factor = diffusion_factor(delta_hc, v_b, grad_f, r2, inv_r2e)
+                            if diffusion == DIFFUSION_FOURTAKAS:
+                                drho += fourtakas_diffusion(factor, rho_a, rho_b,
+                                                            hydrostatic_density_difference(
+                                                                rho_ref, g, b_tait, gamma, dz))
+                            elif diffusion == DIFFUSION_ANTUONO:
+                                gsum = (gra_x + S[GRX, b]) * dx + (gra_z + S[GRZ, b]) * dz
+                                drho += antuono_diffusion(factor, rho_a, rho_b, gsum)
+                            else:
+                                drho += molteni_diffusion(factor, rho_a, rho_b)
+                        if laminar:
+                            s = momentum_pair(m_b, pr2_a, S[PR2, b], 0.0, grad_f)
+                            sv = laminar_viscosity(m_b, nu, rho_a, rho_b, grad_f, r2, inv_r2e)
+                            ax += s * dx + sv * du
+                            az += s * dz + sv * dw
+                            if sps:
+                                tx, tz = sps_pair(m_b, txx_a, txz_a, tzz_a, S[TXX, b] / rho_b,
+                                                  S[TXZ, b] / rho_b, S[TZZ, b] / rho_b, grad_f,
+                                                  dx, dz)
+                                ax += tx
+                                az += tz
+                        else:
+                            pi_ab = artificial_viscosity_pair(vdotr, inv_r2e, h, rho_a, rho_b,
+                                                              c_a, S[C, b], alpha, beta)
+                            s = momentum_pair(m_b, pr2_a, S[PR2, b], pi_ab, grad_f)
+                            ax += s * dx
+                            az += s * dz
+                        if eps > 0.0:
+                            w_ab = kernel_w(q, sigma, code)
+                            vx += xsph_term(m_b, 0.5 * (rho_a + rho_b), -du, w_ab)
+                            vz += xsph_term(m_b, 0.5 * (rho_a + rho_b), -dw, w_ab)
+                        if shifting:
+                            cgx += v_b * grad_f * dx
+                            cgz += v_b * grad_f * dz
+                            divr -= v_b * grad_f * r2
+                        vsig = max(vsig, abs(h * vdotr * inv_r2e))
+                    continue
+                # boundary neighbours: the wall's model, its guard, the paddle's power
                 for b in range(first, last):
                     dx = xa_image - S[X, b]
                     dz = za - S[Z, b]
                     r2 = dx * dx + dz * dz
-                    if r2 >= support2 or b == a:
+                    if r2 >= support2:
                         continue
                     kind_b = S[KIND, b]
-                    if kind_b == RETIRED:
-                        continue
-                    if kind_b != FLUID and lj:
+                    if lj:
                         f = lennard_jones_factor(r2, r0, lj_d, n1, n2)
                         ax += f * dx
                         az += f * dz
                         if kind_b == PADDLE:
                             power += f * (dx * S[U, b] + dz * S[W, b])
                         continue
-                    mdbc_b = kind_b != FLUID and (mdbc or (paddle_mdbc and kind_b == PADDLE))
+                    mdbc_b = mdbc or (paddle_mdbc and kind_b == PADDLE)
                     pr2_ab = pr2_a
                     if mdbc_b:
                         pr2_ab = pressure_term_against_mdbc(pr2_a, dx, dz, S[NX, b], S[NZ, b])
@@ -207,25 +261,13 @@ def compute_rates_modern(S, n, prm, cstart):
                         if kind_b == PADDLE:
                             power += f * (dx * S[U, b] + dz * S[W, b])
                     r = math.sqrt(r2)
-                    q = r * inv_h
-                    grad_f = kernel_grad_factor(q, r, h, sigma, code)
+                    grad_f = kernel_grad_factor(r * inv_h, r, h, sigma, code)
                     m_b, rho_b, v_b = S[MASS, b], S[RHO, b], S[VOL, b]
                     du = ua - S[U, b]
                     dw = wa - S[W, b]
                     vdotr = du * dx + dw * dz
                     inv_r2e = 1.0 / (r2 + eta2)
                     drho += continuity_term(m_b, grad_f, du, dw, dx, dz)
-                    if kind_b == FLUID and diffusion > 0:
-                        factor = diffusion_factor(delta_hc, v_b, grad_f, r2, inv_r2e)
-                        if diffusion == DIFFUSION_FOURTAKAS:
-                            drho += fourtakas_diffusion(factor, rho_a, rho_b,
-                                                        hydrostatic_density_difference(
-                                                            rho_ref, g, b_tait, gamma, dz))
-                        elif diffusion == DIFFUSION_ANTUONO:
-                            gsum = (gra_x + S[GRX, b]) * dx + (gra_z + S[GRZ, b]) * dz
-                            drho += antuono_diffusion(factor, rho_a, rho_b, gsum)
-                        else:
-                            drho += molteni_diffusion(factor, rho_a, rho_b)
                     if laminar:
                         s = momentum_pair(m_b, pr2_ab, S[PR2, b], 0.0, grad_f)
                         sv = laminar_viscosity(m_b, nu, rho_a, rho_b, grad_f, r2, inv_r2e)
@@ -235,17 +277,14 @@ def compute_rates_modern(S, n, prm, cstart):
                         else:
                             fx = s * dx + sv * du
                             fz = s * dz + sv * dw
-                        if sps:
-                            tx, tz = sps_pair(m_b, txx_a, txz_a, tzz_a, S[TXX, b] / rho_b,
-                                              S[TXZ, b] / rho_b, S[TZZ, b] / rho_b, grad_f, dx,
-                                              dz)
+                        if sps:  # tau is zero at a boundary particle
+                            tx, tz = sps_pair(m_b, txx_a, txz_a, tzz_a, 0.0, 0.0, 0.0, grad_f,
+                                              dx, dz)
                             fx += tx
                             fz += tz
                     else:
-                        pi_ab = artificial_viscosity_pair(vdotr, inv_r2e, h, rho_a, rho_b, c_a,
-                                                          S[C, b], alpha, beta)
-                        if kind_b != FLUID:
-                            pi_ab *= wall_visc
+                        pi_ab = wall_visc * artificial_viscosity_pair(
+                            vdotr, inv_r2e, h, rho_a, rho_b, c_a, S[C, b], alpha, beta)
                         s = momentum_pair(m_b, pr2_ab, S[PR2, b], pi_ab, grad_f)
                         fx = s * dx
                         fz = s * dz
@@ -253,10 +292,6 @@ def compute_rates_modern(S, n, prm, cstart):
                     az += fz
                     if kind_b == PADDLE:  # power of the paddle's force on a, per unit mass
                         power += fx * S[U, b] + fz * S[W, b]
-                    if eps > 0.0 and kind_b == FLUID:
-                        w_ab = kernel_w(q, sigma, code)
-                        vx += xsph_term(m_b, 0.5 * (rho_a + rho_b), -du, w_ab)
-                        vz += xsph_term(m_b, 0.5 * (rho_a + rho_b), -dw, w_ab)
                     if shifting:
                         cgx += v_b * grad_f * dx
                         cgz += v_b * grad_f * dz

@@ -13,14 +13,18 @@ from csph_cli.case import case_from_dict
 from csph_cli.run.runner import run_case
 from csph_cli.workflows.validate import progressive as pg
 
-dx, layer, out = float(sys.argv[1]), float(sys.argv[2]), Path(sys.argv[3])
-k, omega = pg.wave()
-nu = 0.5 * (layer * dx) ** 2 * omega
-sph = {"mdbc_velocity": "no_slip", "nu": nu}
-run = run_case(case_from_dict(pg.case_data(dx, sph, out), source="script"), progress=False)
-m = pg.measure(run.out_dir, dx)
-keep = ("edge_z", "eulerian_edge", "eulerian_edge_se", "eulerian_ratio", "lagrangian_edge",
-        "lagrangian_edge_se", "lagrangian_ratio", "stokes_drift_ratio", "wave")
-print(json.dumps({"dx": dx, "layer_dx": layer, "nu": nu, "delta": layer * dx,
-                  "wall_time_s": run.summary["wall_time_s"], **{x: m[x] for x in keep}},
-                 indent=1))
+
+def main(dx: float, layer: float, out: Path) -> dict:
+    k, omega = pg.wave()
+    nu = 0.5 * (layer * dx) ** 2 * omega
+    sph = {"mdbc_velocity": "no_slip", "nu": nu}
+    run = run_case(case_from_dict(pg.case_data(dx, sph, out), source="script"), progress=False)
+    m = pg.measure(run.out_dir, dx)
+    keep = ("edge_z", "eulerian_edge", "eulerian_edge_se", "eulerian_ratio", "lagrangian_edge",
+            "lagrangian_edge_se", "lagrangian_ratio", "stokes_drift_ratio", "wave")
+    return {"dx": dx, "layer_dx": layer, "nu": nu, "delta": layer * dx,
+            "wall_time_s": run.summary["wall_time_s"], **{x: m[x] for x in keep}}
+
+
+if __name__ == "__main__":
+    print(json.dumps(main(float(sys.argv[1]), float(sys.argv[2]), Path(sys.argv[3])), indent=1))
