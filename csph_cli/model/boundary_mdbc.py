@@ -15,7 +15,7 @@ sloshing), and one under a film carries the film's pressure plus its own depth b
 
 import math
 
-from .cells import cell_coords, row_segment, row_segments, wrapped_x
+from .cells import cell_coords, fluid_segment, row_segment, row_segments, wrapped_x
 from .diffusion import hydrostatic_density_difference
 from .jit import kernel, parallel, prange
 from .kernel import kernel_grad_factor, kernel_w
@@ -70,6 +70,8 @@ def mdbc_density(S, n, prm, cstart):
         ix, iz = cell_coords(xg, zg, prm)
         for jz in range(iz - reach, iz + reach + 1):
             for seg in range(segments):
+                if not fluid_segment(seg, prm):  # the fluid's ranges alone
+                    continue
                 first, last, shift = row_segment(cstart, prm, ix, jz, reach, seg)
                 xg_image = xg + shift  # as this range sees it
                 for b in range(first, last):

@@ -6,7 +6,7 @@ factor F (grad_a W = F r_ab, r_ab = r_a - r_b), so r_ab . grad_a W = F r^2.
 
 import math
 
-from .cells import cell_coords, row_segment, row_segments
+from .cells import cell_coords, fluid_segment, row_segment, row_segments
 from .jit import kernel, parallel, prange
 from .kernel import kernel_grad_factor
 from .params import CELL_REACH, KERNEL, SIGMA_K, H
@@ -75,6 +75,8 @@ def renormalised_density_gradient(S, n, prm, cstart):
         ix, iz = cell_coords(xa, za, prm)
         for jz in range(iz - reach, iz + reach + 1):
             for seg in range(segments):
+                if not fluid_segment(seg, prm):  # the fluid's ranges alone
+                    continue
                 first, last, shift = row_segment(cstart, prm, ix, jz, reach, seg)
                 xa_image = xa + shift  # as this range sees it
                 for b in range(first, last):

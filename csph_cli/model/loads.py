@@ -6,7 +6,7 @@ where a case has such a gauge."""
 import math
 
 from .boundary_mdbc import contact_guard_factor, pressure_term_against_mdbc
-from .cells import cell_coords, row_segment, row_segments
+from .cells import cell_coords, fluid_segment, row_segment, row_segments
 from .jit import parallel, prange
 from .kernel import kernel_grad_factor
 from .params import (
@@ -103,6 +103,8 @@ def boundary_reactions(S, n, prm, cstart, wanted, out):
         ix, iz = cell_coords(xb, zb, prm)
         for jz in range(iz - reach, iz + reach + 1):
             for seg in range(segments):
+                if not fluid_segment(seg, prm):  # the fluid's ranges alone
+                    continue
                 first, last, shift = row_segment(cstart, prm, ix, jz, reach, seg)
                 xb_image = xb + shift  # as this range sees it
                 for a in range(first, last):

@@ -6,7 +6,7 @@ import math
 import numpy as np
 
 from .boundary_mdbc import ghost_extrapolation
-from .cells import cell_coords, row_segment, row_segments, wrapped_x
+from .cells import cell_coords, fluid_segment, row_segment, row_segments, wrapped_x
 from .jit import parallel, prange, serial
 from .kernel import cubic_grad_factor, cubic_w
 from .params import BOUNDARY, BOUNDARY_LENNARD_JONES, CELL_REACH, SIGMA, H
@@ -30,6 +30,8 @@ def interpolate_at(S, prm, cstart, xp, zp):
     ix, iz = cell_coords(xp, zp, prm)
     for jz in range(iz - reach, iz + reach + 1):
         for seg in range(segments):
+            if not fluid_segment(seg, prm):  # the fluid's ranges alone
+                continue
             first, last, shift = row_segment(cstart, prm, ix, jz, reach, seg)
             xp_image = xp + shift  # as this range sees it
             for b in range(first, last):

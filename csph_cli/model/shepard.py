@@ -2,7 +2,7 @@
 
 import math
 
-from .cells import cell_coords, row_segment, row_segments
+from .cells import cell_coords, fluid_segment, row_segment, row_segments
 from .diffusion import hydrostatic_density_difference
 from .jit import parallel, prange
 from .kernel import cubic_w, kernel_w
@@ -31,6 +31,8 @@ def shepard_filter(S, n, prm, cstart):
         ix, iz = cell_coords(xa, za, prm)
         for jz in range(iz - reach, iz + reach + 1):
             for seg in range(segments):
+                if not fluid_segment(seg, prm):  # the fluid's ranges alone
+                    continue
                 first, last, shift = row_segment(cstart, prm, ix, jz, reach, seg)
                 xa_image = xa + shift  # as this range sees it
                 for b in range(first, last):
@@ -84,6 +86,8 @@ def shepard_filter_hydrostatic(S, n, prm, cstart):
         ix, iz = cell_coords(xa, za, prm)
         for jz in range(iz - reach, iz + reach + 1):
             for seg in range(segments):
+                if not fluid_segment(seg, prm):  # the fluid's ranges alone
+                    continue
                 first, last, shift = row_segment(cstart, prm, ix, jz, reach, seg)
                 xa_image = xa + shift  # as this range sees it
                 for b in range(first, last):
