@@ -2,7 +2,7 @@
 
 import math
 
-from .cells import cell_coords, row_segment, row_segments
+from .cells import cell_coords, fluid_segment, row_segment, row_segments
 from .jit import parallel, prange
 from .kernel import cubic_grad_factor, cubic_w
 from .params import (
@@ -32,7 +32,6 @@ from .state import (
     MASS,
     PADDLE,
     PADDLE_POWER,
-    RETIRED,
     RHO,
     VX,
     VZ,
@@ -89,41 +88,47 @@ def compute_rates(S, n, prm, cstart):
             for seg in range(segments):
                 first, last, shift = row_segment(cstart, prm, ix, jz, reach, seg)
                 xa_image = xa + shift  # as this range sees it
-                for b in range(first, last):
+                if not fluid_segment(seg, prm):
+                    # boundary neighbours: the Lennard-Jones force (10) and the paddle's power
+                    for b in range(first, last):
+                        dx = xa_image - S[X, b]
+                        dz = za - S[Z, b]
+                        r2 = dx * dx + dz * dz
+                        if r2 >= support2:
+                            continue
+                        f = lennard_jones_factor(r2, r0, lj_d, n1, n2)
+                        ax += f * dx
+                        az += f * dz
+                        if S[KIND, b] == PADDLE:  # power of the paddle's force, per unit mass
+                            power += f * (dx * S[U, b] + dz * S[W, b])
+                    continue
+                for b in range(first, last):  # fluid neighbours (the cells hold them apart)
                     dx = xa_image - S[X, b]
                     dz = za - S[Z, b]
                     r2 = dx * dx + dz * dz
                     if r2 >= support2 or b == a:
                         continue
-                    kind_b = S[KIND, b]
-                    if kind_b == FLUID:
-                        r = math.sqrt(r2)
-                        q = r / h
-                        grad_f = cubic_grad_factor(q, r, h, sigma)
-                        m_b, rho_b = S[MASS, b], S[RHO, b]
-                        du = ua - S[U, b]
-                        dw = wa - S[W, b]
-                        vdotr = du * dx + dw * dz
-                        rho_bar = 0.5 * (rho_a + rho_b)
-                        pi_ab = artificial_viscosity(vdotr, r2, h, eta2, rho_bar,
-                                                     0.5 * (c_a + S[C, b]), alpha, beta)
-                        drho += continuity_term(m_b, grad_f, du, dw, dx, dz)
-                        if delta > 0.0:
-                            drho += density_diffusion_term(delta, h, c_ref, m_b / rho_b, rho_a,
-                                                           rho_b, grad_f, r2, eta2)
-                        s = momentum_factor(m_b, p_a, rho_a, S[P, b], rho_b, pi_ab, grad_f)
-                        ax += s * dx
-                        az += s * dz
-                        w_ab = cubic_w(q, sigma)
-                        vx += xsph_term(m_b, rho_bar, -du, w_ab)
-                        vz += xsph_term(m_b, rho_bar, -dw, w_ab)
-                        vsig = max(vsig, viscous_signal(vdotr, r2, h, eta2))
-                    elif kind_b != RETIRED:
-                        f = lennard_jones_factor(r2, r0, lj_d, n1, n2)
-                        ax += f * dx
-                        az += f * dz
-                        if kind_b == PADDLE:  # power of the paddle's force, per unit mass
-                            power += f * (dx * S[U, b] + dz * S[W, b])
+                    r = math.sqrt(r2)
+                    q = r / h
+                    grad_f = cubic_grad_factor(q, r, h, sigma)
+                    m_b, rho_b = S[MASS, b], S[RHO, b]
+                    du = ua - S[U, b]
+                    dw = wa - S[W, b]
+                    vdotr = du * dx + dw * dz
+                    rho_bar = 0.5 * (rho_a + rho_b)
+                    pi_ab = artificial_viscosity(vdotr, r2, h, eta2, rho_bar,
+                                                 0.5 * (c_a + S[C, b]), alpha, beta)
+                    drho += continuity_term(m_b, grad_f, du, dw, dx, dz)
+                    if delta > 0.0:
+                        drho += density_diffusion_term(delta, h, c_ref, m_b / rho_b, rho_a,
+                                                       rho_b, grad_f, r2, eta2)
+                    s = momentum_factor(m_b, p_a, rho_a, S[P, b], rho_b, pi_ab, grad_f)
+                    ax += s * dx
+                    az += s * dz
+                    w_ab = cubic_w(q, sigma)
+                    vx += xsph_term(m_b, rho_bar, -du, w_ab)
+                    vz += xsph_term(m_b, rho_bar, -dw, w_ab)
+                    vsig = max(vsig, viscous_signal(vdotr, r2, h, eta2))
         ax += gx
         az += gz
         S[DRHO, a] = drho
