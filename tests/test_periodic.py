@@ -244,14 +244,16 @@ def test_an_initial_wave_that_cannot_be_is_one_clear_line(tmp_path, change, says
 
 @pytest.mark.slow
 def test_progressive_streaming_reads_the_stokes_drift_between_its_two_means(tmp_path):
-    """`csph validate progressive_streaming`'s flume at dx 0.04 (8 spacings deep), the preset:
-    the particles' mean drift less the gauges' Eulerian mean is the Stokes drift through the
-    depth within 25 %, and the near-bed means are positive (towards the wave's travel)."""
+    """`csph validate progressive_streaming`'s flume at dx 2 / 64 m (10 spacings deep, 6 gauge
+    rows; at dx 0.04 the 2 rows above the edge are too few to fit), the preset: the particles'
+    mean drift less the gauges' Eulerian mean is the Stokes drift through the depth within
+    25 % (1.02 at b8c38fa), and the near-bed means point the wave's way."""
     from csph_cli.workflows.validate import progressive as pg
 
-    run = run_case(case_from_dict(pg.case_data(0.04, {}, tmp_path)), progress=False)
+    dx = 2.0 / 64
+    run = run_case(case_from_dict(pg.case_data(dx, {}, tmp_path)), progress=False)
     assert run.summary["status"] == "ok"
-    m = pg.measure(tmp_path, 0.04)
+    m = pg.measure(tmp_path, dx)
     assert m["judged"]
     assert m["stokes_drift_ratio"] == pytest.approx(1.0, abs=0.25)
     assert m["eulerian_edge"] > 0 and m["lagrangian_edge"] > m["eulerian_edge"]
