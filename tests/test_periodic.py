@@ -9,6 +9,7 @@ import math
 
 import numpy as np
 import pytest
+from test_cli import _one_line_error
 from test_modern import assert_gather_matches_reference, jitter
 from typer.testing import CliRunner
 
@@ -129,10 +130,7 @@ def test_what_cannot_be_periodic_is_one_clear_line(tmp_path, geometry, says):
     path = tmp_path / "case.yaml"
     path.write_text(f"name: p\nfluid: {{spacing: 0.05, depth: 0.3}}\ngeometry: {geometry}\n"
                     "time: {end: 0.1}\n")
-    result = runner.invoke(app, ["check", str(path)])
-    assert result.exit_code == 2, result.output
-    assert says in result.output and "Traceback" not in result.output
-    assert len(result.output.strip().splitlines()) == 1
+    _one_line_error(runner.invoke(app, ["check", str(path)]), says)
 
 
 @pytest.mark.slow
@@ -236,10 +234,7 @@ def test_an_initial_wave_that_cannot_be_is_one_clear_line(tmp_path, change, says
             "initial_wave": {"height": 0.04}, "time": {"end": 0.1}, **change}
     path = tmp_path / "case.yaml"
     path.write_text(yaml.safe_dump(data))
-    result = runner.invoke(app, ["check", str(path)])
-    assert result.exit_code == 2, result.output
-    assert says in result.output and "Traceback" not in result.output
-    assert len(result.output.strip().splitlines()) == 1
+    _one_line_error(runner.invoke(app, ["check", str(path)]), says)
 
 
 @pytest.mark.slow

@@ -15,7 +15,7 @@ tau_b / rho_b^2) . grad_a W_ab, with tau = 0 at boundary particles.
 
 import math
 
-from .cells import cell_coords, row_segment, row_segments
+from .cells import cell_coords, fluid_segment, row_segment, row_segments
 from .jit import kernel, parallel, prange
 from .kernel import kernel_grad_factor
 from .params import (
@@ -32,7 +32,7 @@ from .params import (
     SPS_SMAGORINSKY,
     H,
 )
-from .state import FLUID, KIND, PADDLE, RETIRED, TXX, TXZ, TZZ, UV, VOL, WV, U, W, X, Z
+from .state import FLUID, KIND, PADDLE, TXX, TXZ, TZZ, UV, VOL, WV, U, W, X, Z
 
 
 @kernel
@@ -80,12 +80,14 @@ def sps_stress(S, n, prm, cstart):
         ix, iz = cell_coords(xa, za, prm)
         for jz in range(iz - reach, iz + reach + 1):
             for seg in range(segments):
+                if not (walls_count or fluid_segment(seg, prm)):
+                    continue
                 first, last, shift = row_segment(cstart, prm, ix, jz, reach, seg)
                 xa_image = xa + shift  # as this range sees it
                 for b in range(first, last):
-                    kind_b = S[KIND, b]
-                    if b == a or kind_b == RETIRED or (kind_b != FLUID and not walls_count):
+                    if b == a:
                         continue
+                    kind_b = S[KIND, b]
                     dx = xa_image - S[X, b]
                     dz = za - S[Z, b]
                     r2 = dx * dx + dz * dz

@@ -25,20 +25,11 @@ from ..analysis.theory import miche_height
 
 @dataclass(frozen=True)
 class WaveStart:
-    """The initial wave's parameters, for reports."""
+    """The initial wave's parameters."""
     height: float
     wavenumber: float
     omega: float
     depth: float
-
-    @property
-    def period(self) -> float:
-        return 2.0 * math.pi / self.omega
-
-    @property
-    def bed_orbital_amplitude(self) -> float:
-        """U = a omega / sinh(k d), the near-bed orbital velocity amplitude."""
-        return 0.5 * self.height * self.omega / math.sinh(self.wavenumber * self.depth)
 
 
 def wave_start(height: float, wave_lengths: int, period_length: float, depth: float,
@@ -60,8 +51,10 @@ def lay_wave(fx: np.ndarray, fz: np.ndarray, x0: float, bed: float, wave: WaveSt
     bed + d + eta and gains those above its top up to there, so that its water's mass is that
     of d + eta, as the wave's (to a node). Returns x, z and each node's surface height."""
     a, k, d = 0.5 * wave.height, wave.wavenumber, wave.depth
-    columns, first = np.unique(np.round((fx - x0) / dx, 6), return_index=True)
-    tops = np.array([fz[np.round((fx - x0) / dx, 6) == c].max() for c in columns])
+    _, first, column = np.unique(np.round((fx - x0) / dx, 6), return_index=True,
+                                 return_inverse=True)
+    tops = np.full(first.size, -np.inf)
+    np.maximum.at(tops, column, fz)
     cx = fx[first]
     rise = int(math.ceil(a / dx)) + 1
     add_x = np.repeat(cx, rise)

@@ -34,6 +34,7 @@ from ...output import write_json, write_text
 from ...output.frames import read_pvd_files, read_pvd_times
 from ...output.report import figure, markdown_table, save, text_table
 from ...run.runner import run_case
+from ...scene.initial_wave import wave_start
 
 DEPTH, LENGTH, HEIGHT = 0.3, 2.0, 0.05
 PERIODS, FROM = 16, 6  # simulated; the window starts after FROM periods
@@ -51,17 +52,21 @@ KEPT = 0.5
 
 
 def wave() -> tuple[float, float]:
-    """(k, omega) of the flume's wave."""
-    k = 2.0 * math.pi / LENGTH
-    return k, math.sqrt(theory.G * k * math.tanh(k * DEPTH))
+    """(k, omega) of the flume's wave, as the scene starts it."""
+    w = wave_start(HEIGHT, 1, LENGTH, DEPTH, theory.G)
+    return w.wavenumber, w.omega
+
+
+def gauge_rows(spacing: float) -> int:
+    """The velocity gauges' rows, a spacing apart: below the trough by a spacing or more."""
+    return int((DEPTH - 0.5 * HEIGHT - 2.0 * spacing) / spacing)
 
 
 def case_data(spacing: float, sph: dict, out: Path) -> dict:
     k, omega = wave()
     period = 2.0 * math.pi / omega
-    a = 0.5 * HEIGHT
     xs = [(i + 0.5) * LENGTH / COLUMNS + 0.25 * spacing for i in range(COLUMNS)]
-    rows = int((DEPTH - a - 2.0 * spacing) / spacing)  # below the trough by a spacing or more
+    rows = gauge_rows(spacing)
     points = [{"name": f"eta{i}", "kind": "surface", "x": x} for i, x in enumerate(xs)]
     points += [{"name": f"u{i}_{j:03d}", "kind": "velocity", "x": x, "z": (j + 0.5) * spacing}
                for i, x in enumerate(xs) for j in range(rows)]
@@ -144,7 +149,7 @@ def lagrangian_mean(run_dir: Path, period: float, spacing: float,
 def measure(run_dir: Path, spacing: float) -> dict:
     k, omega = wave()
     period = 2.0 * math.pi / omega
-    rows = int((DEPTH - 0.5 * HEIGHT - 2.0 * spacing) / spacing)
+    rows = gauge_rows(spacing)
     with xr.open_dataset(run_dir / "gauges.nc") as ds:
         ds = ds.load()
     amp = wave_amplitude(ds, period)
