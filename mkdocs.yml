@@ -22,6 +22,7 @@ nav:
       - Python: user/python.md
   - Theory:
       - The method: theory/method.md
+      - The bed's Stokes layer: theory/bed-layer.md
   - Verification:
       - Validations: verification/validation.md
       - Zhang 2001, a standing wave: verification/zhang2001.md

@@ -186,9 +186,10 @@ INGREDIENTS = (
                "GUARD_R0 = mdbc_guard dx where there are mDBC particles: "
                "boundary_mdbc.contact_guard_factor, contact_damping_factor",
                params=("GUARD_R0",), write=_guard),
-    Ingredient("mdbc_velocity", Choice(("zero", "no_slip")), "zero", "zero",
-               "the velocity mDBC particles show the laminar term: their own, or no-slip at "
-               "the wall's face (2 v_wall - v_ghost)",
+    Ingredient("mdbc_velocity", Choice(("zero", "no_slip", "free_slip")), "zero", "zero",
+               "the velocity mDBC particles show the laminar term: their own, no-slip at "
+               "the wall's face (2 v_wall - v_ghost), or free slip (the ghost's, its normal "
+               "part mirrored)",
                "MDBC_VELOCITY: boundary_mdbc.mdbc_density (the ghost's velocity, mirrored, into "
                "state.UV, state.WV), rates_modern.compute_rates_modern, loads.boundary_reactions",
                params=("MDBC_VELOCITY",)),
@@ -206,6 +207,11 @@ INGREDIENTS = (
                "DIFFUSION (0 none, 1 + the type's index), DELTA: diffusion.molteni_diffusion, "
                "antuono_diffusion, fourtakas_diffusion",
                params=("DIFFUSION", "DELTA"), write=_density_diffusion),
+    Ingredient("bed_layer", Section("BedLayer", optional=True), None, None,
+               "the bed's Stokes-layer streaming imposed on the near-bed band over a free-slip "
+               "bed (type, thickness in spacings, relaxation and window in periods), or none",
+               "run/bed_layer.py (a callback between steps: model/bed_streaming.py's "
+               "sample_bed_band and nudge_bed_band), not the parameter array"),
     Ingredient("integrator", Choice(("predictor_corrector", "symplectic", "pec")),
                "predictor_corrector", "pec",
                "eqs. (13)-(17), the symplectic position Verlet, or predict-evaluate-correct",

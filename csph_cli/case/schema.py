@@ -263,6 +263,17 @@ class Shifting(_Model):
     surface_threshold: Annotated[float, Strict(), Field(gt=0, le=2)] = 1.5  # div r below: surface
 
 
+class BedLayer(_Model):
+    """The bed's Stokes layer, thinner than any spacing, stood in for by the streaming it
+    drives at its edge (Longuet-Higgins 1953), imposed on the near-bed band over a free-slip
+    bed (run/bed_layer.py; docs/theory/bed-layer.md)."""
+    type: Literal["longuet_higgins"] = "longuet_higgins"
+    # the band's height above the bed, in spacings: the fluid rows whose mean is relaxed
+    thickness: Annotated[float, Strict(), Field(gt=0, le=10)] = 2.0
+    relaxation: Annotated[float, Strict(), Field(gt=0, le=100)] = 1.0  # periods
+    window: Annotated[int, Strict(), Field(ge=1, le=20)] = 1  # periods of each demodulation
+
+
 class _SPHRules(_Model):
     """The numerical scheme. `scheme` picks a preset (presets.py); every other key overrides
     one ingredient of it. The resolved case shows every value. The fields are made from the
@@ -299,13 +310,17 @@ class _SPHRules(_Model):
             raise _fail("mdbc is for a paddle beside dynamic walls (boundary: dynamic); with "
                         "boundary: mdbc the paddle has it already", key="paddle_boundary",
                         got=self.paddle_boundary, allowed="same, or mdbc with boundary: dynamic")
-        if self.mdbc_velocity == "no_slip" and not (
+        if self.mdbc_velocity != "zero" and not (
                 self.viscosity in ("laminar", "laminar_sps")
                 and (self.boundary == "mdbc" or self.paddle_boundary == "mdbc")):
-            raise _fail("no_slip is the velocity mDBC particles show the laminar term",
-                        key="mdbc_velocity", got=self.mdbc_velocity,
-                        allowed="zero, or no_slip with viscosity: laminar (or laminar_sps) and "
-                        "mDBC walls or paddle")
+            raise _fail(f"{self.mdbc_velocity} is the velocity mDBC particles show the laminar "
+                        "term", key="mdbc_velocity", got=self.mdbc_velocity,
+                        allowed="zero, or no_slip or free_slip with viscosity: laminar (or "
+                        "laminar_sps) and mDBC walls or paddle")
+        if self.bed_layer is not None and not (self.boundary == "mdbc"
+                                               and self.mdbc_velocity == "free_slip"):
+            raise _fail("imposes the bed's streaming over a bed that makes none of its own",
+                        key="bed_layer", allowed="boundary: mdbc with mdbc_velocity: free_slip")
         if self.boundary_layers is None:
             # enough rows to fill the kernel's support 2h behind a wall
             self.boundary_layers = (1 if self.boundary == "lennard_jones"
@@ -347,7 +362,7 @@ class _SPHRules(_Model):
 
 
 _SECTIONS = {"LennardJones": LennardJones, "DensityDiffusion": DensityDiffusion,
-             "Shifting": Shifting}
+             "Shifting": Shifting, "BedLayer": BedLayer}
 
 
 def _annotation(ing: ingredients.Ingredient) -> object:
@@ -500,6 +515,22 @@ class Case(_Model):
                 and self.geometry.wavemaker is None):
             raise _fail("needs geometry.wavemaker: its period sets the averaging window",
                         key="analysis.steady_streaming")
+        return self
+
+    @model_validator(mode="after")
+    def _bed_layer_needs_a_wave(self) -> Case:
+        bl = self.sph.bed_layer
+        if bl is None:
+            return self
+        if self.geometry.wavemaker is None and self.initial_wave is None:
+            raise _fail("needs a wave period: geometry.wavemaker or initial_wave",
+                        key="sph.bed_layer")
+        depth = self.fluid.depth
+        if depth is not None and bl.thickness * self.fluid.spacing >= 0.5 * depth:
+            raise _fail(f"{bl.thickness:g} spacings ({bl.thickness * self.fluid.spacing:g} m) "
+                        f"is not a bed layer in water {depth:g} m deep",
+                        key="sph.bed_layer.thickness", got=bl.thickness,
+                        allowed=f"< {0.5 * depth / self.fluid.spacing:g} (half the depth)")
         return self
 
     @model_validator(mode="after")

@@ -28,7 +28,8 @@ from .params import (
     GZ,
     KERNEL,
     MDBC_VELOCITY,
-    MDBC_VELOCITY_NO_SLIP,
+    MDBC_VELOCITY_FREE_SLIP,
+    MDBC_VELOCITY_ZERO,
     PADDLE_BOUNDARY,
     RHO_REF,
     SIGMA_K,
@@ -55,7 +56,8 @@ def mdbc_density(S, n, prm, cstart):
     rho_ref, b_tait, gamma, g = prm[RHO_REF], prm[B_TAIT], prm[GAMMA], -prm[GZ]
     walls = int(prm[BOUNDARY]) == BOUNDARY_MDBC
     paddle = walls or prm[PADDLE_BOUNDARY] > 0.0  # or the paddle alone, beside dynamic walls
-    no_slip = int(prm[MDBC_VELOCITY]) == MDBC_VELOCITY_NO_SLIP
+    mirrored = int(prm[MDBC_VELOCITY]) != MDBC_VELOCITY_ZERO  # no_slip or free_slip
+    free_slip = int(prm[MDBC_VELOCITY]) == MDBC_VELOCITY_FREE_SLIP
     for a in prange(n):
         k = S[KIND, a]
         if not ((k == FIXED and walls) or (k == PADDLE and paddle)):
@@ -66,7 +68,7 @@ def mdbc_density(S, n, prm, cstart):
         # A (3x3, row-major) and the right-hand side
         a00 = a01 = a02 = a10 = a11 = a12 = a20 = a21 = a22 = 0.0
         b0 = b1 = b2 = b3 = 0.0
-        u0 = u1 = u2 = w0 = w1 = w2 = 0.0  # the velocity's right-hand sides (no_slip)
+        u0 = u1 = u2 = w0 = w1 = w2 = 0.0  # the velocity's right-hand sides (mirrored)
         ix, iz = cell_coords(xg, zg, prm)
         for jz in range(iz - reach, iz + reach + 1):
             for seg in range(segments):
@@ -105,7 +107,7 @@ def mdbc_density(S, n, prm, cstart):
                     # b's density carried to a's height: rho_b - (rho^H_b - rho^H_a)
                     b3 += (rho_b - hydrostatic_density_difference(rho_ref, g, b_tait, gamma,
                                                                   S[Z, a] - S[Z, b])) * w
-                    if no_slip:
+                    if mirrored:
                         ub, wb = S[U, b], S[W, b]
                         u0 += ub * w
                         u1 += ub * gx
@@ -117,15 +119,21 @@ def mdbc_density(S, n, prm, cstart):
         # never below the atmosphere's: a wall does not pull on the water
         S[RHO, a] = max(ghost_extrapolation(a00, a01, a02, a10, a11, a12, a20, a21, a22,
                                             b0, b1, b2, shepard, h, d, nx, nz), rho_ref)
-        if no_slip:
-            # v_a = 2 v_wall - v_ghost: the profile through the ghost and the particle meets
-            # the wall's velocity at the face, halfway (d = 0: the ghost's own value)
+        if mirrored:
+            # no_slip, v_a = 2 v_wall - v_ghost: the profile through the ghost and the particle
+            # meets the wall's velocity at the face, halfway (d = 0: the ghost's own value);
+            # free_slip: only the normal part is mirrored, so the face carries no shear
             ug = ghost_extrapolation(a00, a01, a02, a10, a11, a12, a20, a21, a22, u0, u1, u2,
                                      u0 / a00 if a00 > 0.0 else 0.0, h, 0.0, nx, nz)
             wg = ghost_extrapolation(a00, a01, a02, a10, a11, a12, a20, a21, a22, w0, w1, w2,
                                      w0 / a00 if a00 > 0.0 else 0.0, h, 0.0, nx, nz)
-            S[UV, a] = 2.0 * S[U, a] - ug
-            S[WV, a] = 2.0 * S[W, a] - wg
+            if free_slip:
+                vn = (ug - S[U, a]) * nx + (wg - S[W, a]) * nz
+                S[UV, a] = ug - 2.0 * vn * nx
+                S[WV, a] = wg - 2.0 * vn * nz
+            else:
+                S[UV, a] = 2.0 * S[U, a] - ug
+                S[WV, a] = 2.0 * S[W, a] - wg
 
 
 @kernel

@@ -24,7 +24,7 @@ from .params import (
     LJ_N2,
     LJ_R0,
     MDBC_VELOCITY,
-    MDBC_VELOCITY_NO_SLIP,
+    MDBC_VELOCITY_ZERO,
     NU,
     PADDLE_BOUNDARY,
     R2_SOFTENING,
@@ -81,7 +81,7 @@ def boundary_reactions(S, n, prm, cstart, wanted, out):
     paddle_mdbc = prm[PADDLE_BOUNDARY] > 0.0
     laminar = int(prm[VISCOSITY]) != VISCOSITY_ARTIFICIAL
     sps = int(prm[VISCOSITY]) == VISCOSITY_LAMINAR_SPS
-    no_slip = int(prm[MDBC_VELOCITY]) == MDBC_VELOCITY_NO_SLIP
+    mirrored = int(prm[MDBC_VELOCITY]) != MDBC_VELOCITY_ZERO  # no_slip or free_slip
     nu, wall_visc = prm[NU], prm[WALL_VISCOSITY]
     reach = int(prm[CELL_REACH])
     segments = row_segments(prm)
@@ -138,7 +138,7 @@ def boundary_reactions(S, n, prm, cstart, wanted, out):
                     if laminar:
                         s = momentum_pair(S[MASS, b], pr2_a, pr2_b, 0.0, grad_f)
                         sv = laminar_viscosity(S[MASS, b], nu, rho_a, rho_b, grad_f, r2, inv_r2e)
-                        if no_slip and mdbc_b:  # as the fluid's gather
+                        if mirrored and mdbc_b:  # as the fluid's gather
                             du, dw = S[U, a] - S[UV, b], S[W, a] - S[WV, b]
                         fx -= m_a * (s * dx + sv * du)
                         fz -= m_a * (s * dz + sv * dw)

@@ -43,7 +43,7 @@ from .params import (
     LJ_N2,
     LJ_R0,
     MDBC_VELOCITY,
-    MDBC_VELOCITY_NO_SLIP,
+    MDBC_VELOCITY_ZERO,
     NU,
     PADDLE_BOUNDARY,
     R2_SOFTENING,
@@ -119,7 +119,7 @@ def compute_rates_modern(S, n, prm, cstart):
     guard2 = guard_r0 * guard_r0
     laminar = int(prm[VISCOSITY]) != VISCOSITY_ARTIFICIAL
     sps = int(prm[VISCOSITY]) == VISCOSITY_LAMINAR_SPS
-    no_slip = int(prm[MDBC_VELOCITY]) == MDBC_VELOCITY_NO_SLIP
+    mirrored = int(prm[MDBC_VELOCITY]) != MDBC_VELOCITY_ZERO  # no_slip or free_slip
     nu = prm[NU]
     wall_visc = prm[WALL_VISCOSITY]
     c_ref = prm[C_REF]
@@ -271,7 +271,7 @@ def compute_rates_modern(S, n, prm, cstart):
                     if laminar:
                         s = momentum_pair(m_b, pr2_ab, S[PR2, b], 0.0, grad_f)
                         sv = laminar_viscosity(m_b, nu, rho_a, rho_b, grad_f, r2, inv_r2e)
-                        if no_slip and mdbc_b:  # the wall's mirrored velocity (mdbc_density)
+                        if mirrored and mdbc_b:  # the wall's mirrored velocity (mdbc_density)
                             fx = s * dx + sv * (ua - S[UV, b])
                             fz = s * dz + sv * (wa - S[WV, b])
                         else:

@@ -30,8 +30,9 @@ N_CARRIED = 19
 X0, Z0, U0, W0, RHO0 = range(19, 24)
 DRHO, AX, AZ, VX, VZ, DT_BOUND, PADDLE_POWER = range(24, 31)
 GRX, GRZ, CGX, CGZ, DIVR = range(31, 36)
-# the velocity an mDBC particle shows the laminar term under `mdbc_velocity: no_slip`: its
-# ghost node's mirrored, so that the water's velocity goes to the wall's at the wall's face
+# the velocity an mDBC particle shows the laminar term under `mdbc_velocity: no_slip` (its
+# ghost node's mirrored, so that the water's velocity goes to the wall's at the wall's face) or
+# `free_slip` (the ghost's, its normal part mirrored: no shear at the face)
 UV, WV = range(36, 38)
 # the sub-particle-scale stress over the density, tau / rho (xx, xz, zz), of `laminar_sps`
 TXX, TXZ, TZZ = range(38, 41)

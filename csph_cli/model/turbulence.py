@@ -25,7 +25,7 @@ from .params import (
     CELL_REACH,
     KERNEL,
     MDBC_VELOCITY,
-    MDBC_VELOCITY_NO_SLIP,
+    MDBC_VELOCITY_ZERO,
     PADDLE_BOUNDARY,
     SIGMA_K,
     SPS_BLIN,
@@ -65,7 +65,7 @@ def sps_stress(S, n, prm, cstart):
     walls_count = boundary != BOUNDARY_LENNARD_JONES  # Lennard-Jones particles carry no field
     mdbc = boundary == BOUNDARY_MDBC
     paddle_mdbc = prm[PADDLE_BOUNDARY] > 0.0
-    no_slip = int(prm[MDBC_VELOCITY]) == MDBC_VELOCITY_NO_SLIP
+    mirrored = int(prm[MDBC_VELOCITY]) != MDBC_VELOCITY_ZERO  # no_slip or free_slip
     reach = int(prm[CELL_REACH])
     segments = row_segments(prm)
     support2 = 4.0 * h * h
@@ -95,7 +95,7 @@ def sps_stress(S, n, prm, cstart):
                         continue
                     ub, wb = S[U, b], S[W, b]
                     mdbc_b = kind_b != FLUID and (mdbc or (paddle_mdbc and kind_b == PADDLE))
-                    if no_slip and mdbc_b:  # the wall's mirrored velocity (mdbc_density)
+                    if mirrored and mdbc_b:  # the wall's mirrored velocity (mdbc_density)
                         ub, wb = S[UV, b], S[WV, b]
                     r = math.sqrt(r2)
                     f = kernel_grad_factor(r / h, r, h, sigma, code) * S[VOL, b]

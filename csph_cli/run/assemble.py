@@ -10,6 +10,7 @@ from ..ingredients import INGREDIENTS
 from ..model.eos import tait_b
 from ..model.model import Absorber, Model, Paddle, Physics
 from ..scene import Scene, SceneError
+from .bed_layer import BedLayerSpec
 
 
 def physics_of(case: Case, scene: Scene) -> Physics:
@@ -76,3 +77,28 @@ def build_model(case: Case, scene: Scene) -> Model:
     if zone is not None:
         model.set_damping_zone(zone.x[0], zone.x[1], zone.rate)
     return model
+
+
+def bed_layer_of(case: Case, scene: Scene) -> BedLayerSpec | None:
+    """The stations and the wave of `sph.bed_layer`: along the period of a periodic flume,
+    else across the scene; the wave's frequency is the paddle's or the initial wave's."""
+    bl = case.sph.bed_layer
+    if bl is None:
+        return None
+    if scene.period is not None:
+        x0, length = scene.period
+        x1, period_length = x0 + length, length
+    else:
+        x0, x1, _, _ = scene.box
+        period_length = None
+    bed_z = min(scene.bed_level(float(x)) for x in np.linspace(x0, x1, 201))
+    if scene.initial_wave is not None:
+        omega, k = scene.initial_wave.omega, scene.initial_wave.wavenumber
+    else:
+        period = case.geometry.wavemaker.period
+        omega = 2.0 * math.pi / period
+        k = wavenumber(period, scene.still_level - bed_z, case.gravity)
+    return BedLayerSpec(omega=omega, wavenumber=k, x0=x0, x1=x1, bed_z=bed_z,
+                        bed_level=scene.bed_level, spacing=scene.spacing,
+                        thickness=bl.thickness * scene.spacing, relaxation=bl.relaxation,
+                        window=bl.window, period_length=period_length)

@@ -17,7 +17,8 @@ from ..model.model import Model
 from ..output import FrameWriter, GaugeWriter, write_json, write_text
 from ..scene import Scene, build_scene
 from ..scene.layers import ROW_OFFSET
-from .assemble import build_model
+from .assemble import bed_layer_of, build_model
+from .bed_layer import BedStreaming
 from .checkpoint import Checkpoint, load_checkpoint
 from .monitors import PaddleTrack, Progress, StreamingAverage
 from .outputs import FrameOutput, GaugeOutput, write_frame
@@ -124,6 +125,9 @@ def run_case(case: Case, out_dir: Path | None = None, progress: bool = True,
     write_text(out / "case.yaml", case_text)
 
     callbacks = []
+    bed = bed_layer_of(case, scene)
+    if bed is not None:  # first at an instant: the outputs see the band as nudged
+        callbacks.append(BedStreaming(model, bed, out))
     frames = frame_cb = None
     if case.output.frames_every > 0:
         frames = FrameWriter(out)

@@ -44,6 +44,8 @@ SAMPLES = 40  # gauge samples a period
 NEAR_BED = DEPTH / 3
 # the wall and viscosity treatments compared, each sph keys laid over the default scheme
 ROWS = {"modern": {}, "modern, no_slip": {"mdbc_velocity": "no_slip"},
+        "modern, free_slip": {"mdbc_velocity": "free_slip"},
+        "modern, bed_layer": {"mdbc_velocity": "free_slip", "bed_layer": {}},
         "paper": {"scheme": "paper"}}
 GOAL = 0.10  # within 10 % of Longuet-Higgins (issue 26)
 # a wave that has lost more than half its height by the window's end carries no streaming to

@@ -1,0 +1,77 @@
+"""The bed's Stokes layer, too thin for any spacing, stood in for by its effect on the mean flow
+(`sph.bed_layer`): over a free-slip bed, the near-bed band's mean velocity is relaxed towards
+the steady streaming that a laminar Stokes layer drives at its edge (Longuet-Higgins 1953),
+computed from the band's own oscillation. docs/theory/bed-layer.md gives the formula and its
+limits."""
+
+import math
+
+import numpy as np
+
+from .jit import parallel, prange, serial
+from .state import FLUID, KIND, U, X, Z
+
+
+@serial
+def sample_bed_band(S, n, x0, width, band_top, sum_u, count):
+    """Per station (width `width` from x0), the sum and the count of u over the fluid particles
+    below the station's band_top (the bed plus the band's thickness). Serial: it scatters into
+    shared stations, once per sample."""
+    nst = sum_u.shape[0]
+    for j in range(nst):
+        sum_u[j] = 0.0
+        count[j] = 0.0
+    for i in range(n):
+        if S[KIND, i] != FLUID:
+            continue
+        j = int(math.floor((S[X, i] - x0) / width))
+        if 0 <= j < nst and S[Z, i] < band_top[j]:
+            sum_u[j] += S[U, i]
+            count[j] += 1.0
+
+
+@parallel
+def nudge_bed_band(S, n, x0, width, band_top, du):
+    """u += du[station] for every fluid particle in a station's band: the relaxation's impulse
+    over one sampling interval (no race: each particle writes only its own u)."""
+    nst = du.shape[0]
+    for i in prange(n):
+        if S[KIND, i] != FLUID:
+            continue
+        j = int(math.floor((S[X, i] - x0) / width))
+        if 0 <= j < nst and S[Z, i] < band_top[j]:
+            S[U, i] += du[j]
+
+
+def edge_streaming(amplitude: np.ndarray, gradient: np.ndarray, omega: float) -> np.ndarray:
+    """The Eulerian streaming at the edge of a laminar Stokes layer under a near-bed velocity
+    Re{U(x) exp(i omega t)}: u_s = -(3 / (4 omega)) Re{(1 - i) U* dU/dx} (Longuet-Higgins 1953;
+    a standing wave's -(3 / (4 omega)) U dU/dx and a progressive wave's (3/4) |U|^2 k / omega are
+    its two limits)."""
+    return -0.75 / omega * np.real((1.0 - 1.0j) * np.conj(amplitude) * gradient)
+
+
+def local_fit(x: np.ndarray, f: np.ndarray, weight: np.ndarray, half_width: float,
+              period: float | None) -> tuple[np.ndarray, np.ndarray]:
+    """(f, d f / dx) at each x from a weighted cubic fitted over the stations within half_width
+    (across the seam where the flume is periodic, `period` its length): the noise of a few
+    particles a station averaged out over the fit's reach. A cubic, because a straight line's
+    value and slope of a sine over +-22.5 degrees are 2.6 % and 1.5 % short, and the streaming
+    goes as their product; the cubic's are within 0.05 %. nan where fewer than five stations
+    with weight lie in reach."""
+    value = np.full(x.shape, np.nan, dtype=f.dtype)
+    slope = np.full(x.shape, np.nan, dtype=f.dtype)
+    for j in range(x.size):
+        d = x - x[j]
+        if period is not None:
+            d = (d + 0.5 * period) % period - 0.5 * period
+        near = (np.abs(d) <= half_width) & (weight > 0) & np.isfinite(f)
+        if np.count_nonzero(near) < 5:
+            continue
+        s = d[near] / half_width  # scaled, so the normal equations stay well conditioned
+        root_w = np.sqrt(weight[near])
+        basis = np.stack([np.ones_like(s), s, s * s, s * s * s], axis=1) * root_w[:, None]
+        coef, *_ = np.linalg.lstsq(basis, f[near] * root_w, rcond=None)
+        value[j] = coef[0]
+        slope[j] = coef[1] / half_width
+    return value, slope

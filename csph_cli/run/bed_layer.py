@@ -1,0 +1,124 @@
+"""`sph.bed_layer`: the bed's Stokes-layer streaming imposed on the near-bed band between steps
+(model/bed_streaming.py; docs/theory/bed-layer.md)."""
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from ..model.bed_streaming import edge_streaming, local_fit, nudge_bed_band, sample_bed_band
+from ..model.model import Model
+from .checkpoint import CheckpointMismatch
+from .simulation import Callback, Schedule
+
+
+@dataclass(frozen=True)
+class BedLayerSpec:
+    """What the callback needs of the case and scene, resolved by the runner."""
+    omega: float  # the wave's angular frequency (the paddle's or the initial wave's)
+    wavenumber: float  # at the bed's depth: sets the reach of the slope fit
+    x0: float  # the stations' span along the bed
+    x1: float
+    bed_z: float  # the flat bed's level; stations over anything higher are left out
+    bed_level: object  # x -> the local bed level (Scene.bed_level)
+    spacing: float
+    thickness: float  # the band's height above the bed, m
+    relaxation: float  # periods
+    window: int  # periods of each demodulation
+    period_length: float | None  # the flume's period where it is periodic in x
+
+
+class BedStreaming(Callback):
+    """Samples the band's mean u at stations along the bed `samples_per_period` times a period;
+    over the last `window` periods it takes each station's first harmonic U and mean M, the
+    edge streaming u_s from U and dU/dx, and moves the band's u each sample by (u_s - M) dt /
+    tau plus a held acceleration F dt, F += (u_s - M) dt / tau^2 (tau = relaxation periods).
+
+    The edge streaming is a velocity condition, not a force: the band's momentum goes on into
+    the water above it as fast as the scheme's viscosity carries it, and a relaxation alone
+    settles short of u_s by that loss (0.76 of it on the progressive rung at dx 0.02). The held
+    part F grows until it carries that loss, so the band's mean reaches u_s. Nothing is imposed
+    until a whole window is in."""
+
+    stateful = True
+    samples_per_period = 32
+    stations_per_spacing = 0.5  # a station 2 dx wide: a few particles of each band row
+
+    def __init__(self, model: Model, spec: BedLayerSpec, out: Path | None = None):
+        self.model, self.spec, self.out = model, spec, out
+        period = 2.0 * math.pi / spec.omega
+        self.interval = period / self.samples_per_period
+        self.schedule = Schedule(self.interval)
+        width = spec.spacing / self.stations_per_spacing
+        nst = max(1, int(math.ceil((spec.x1 - spec.x0) / width)))
+        self.width = (spec.x1 - spec.x0) / nst
+        self.x = spec.x0 + (np.arange(nst) + 0.5) * self.width
+        bed = np.array([spec.bed_level(float(x)) for x in self.x])
+        flat = np.abs(bed - spec.bed_z) <= 0.5 * spec.spacing
+        # stations over a slope or a structure take no part (the formula is a flat bed's)
+        self.band_top = np.where(flat, spec.bed_z + spec.thickness, -np.inf)
+        self.n_samples = self.samples_per_period * spec.window
+        self.ring = np.full((self.n_samples, nst), np.nan)
+        self.phase = np.exp(-1j * spec.omega * self.interval * np.arange(self.n_samples))
+        self.taken = 0
+        # half the fit's reach: a sixteenth of a wave length, and four stations at least (the
+        # cubic's five stations at a closed flume's ends)
+        self.half_width = max(4.0 * self.width, math.pi / (8.0 * spec.wavenumber))
+        self._sum = np.zeros(nst)
+        self._count = np.zeros(nst)
+        self.held = np.zeros(nst)  # F, the held acceleration per station (m/s2)
+        self.last = None  # the last window's (U, M, u_s) per station
+
+    def __call__(self, sim) -> None:
+        m, spec = self.model, self.spec
+        sample_bed_band(m.S, m.n, spec.x0, self.width, self.band_top, self._sum, self._count)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            self.ring[self.taken % self.n_samples] = self._sum / self._count
+        self.taken += 1
+        if self.taken < self.n_samples:
+            return
+        # sample k of the ring was taken at t_k = (taken - n + k') dt for its place k' in time
+        first = self.taken % self.n_samples  # the oldest sample's slot
+        ring = np.roll(self.ring, -first, axis=0)
+        t0 = (self.taken - self.n_samples) * self.interval
+        valid = np.isfinite(ring).all(axis=0)
+        amp = (2.0 / self.n_samples) * np.exp(-1j * spec.omega * t0) * (
+            self.phase[:, None] * np.where(np.isfinite(ring), ring, 0.0)).sum(axis=0)
+        mean = np.where(valid, np.where(valid, ring, 0.0).mean(axis=0), np.nan)
+        weight = valid.astype(float)
+        amp, slope = local_fit(self.x, np.where(valid, amp, np.nan), weight, self.half_width,
+                                spec.period_length)
+        mean, _ = local_fit(self.x, mean, weight, self.half_width, spec.period_length)
+        target = edge_streaming(amp, slope, spec.omega)
+        ok = np.isfinite(target) & np.isfinite(mean) & (self.band_top > -np.inf)
+        tau = spec.relaxation * 2.0 * math.pi / spec.omega
+        error = np.where(ok, target - mean, 0.0)
+        self.held += error * self.interval / tau ** 2
+        du = np.where(ok, error / tau + self.held, 0.0) * self.interval
+        nudge_bed_band(m.S, m.n, spec.x0, self.width, self.band_top, du)
+        self.last = (amp, mean, np.where(ok, target, np.nan))
+
+    def state(self):
+        return {"ring": np.where(np.isfinite(self.ring), self.ring, 1e300).tolist(),
+                "taken": self.taken, "held": self.held.tolist()}
+
+    def restore(self, state) -> None:
+        ring = np.asarray(state["ring"], dtype=float)
+        if ring.shape != self.ring.shape:
+            raise CheckpointMismatch(f"the checkpoint's bed-layer stations are {ring.shape}, the "
+                                     f"case's {self.ring.shape}: it belongs to another bed_layer")
+        self.ring = np.where(ring >= 1e299, np.nan, ring)
+        self.taken = int(state["taken"])
+        self.held = np.asarray(state["held"], dtype=float)
+
+    def finalize(self, sim) -> None:
+        """bed_layer.csv: each station's near-bed amplitude and phase, its band's mean and the
+        edge streaming imposed, over the last window."""
+        if self.out is None or self.last is None:
+            return
+        amp, mean, target = self.last
+        rows = ["x_m,amplitude_m_s,phase_rad,band_mean_m_s,edge_streaming_m_s,held_m_s2"]
+        for x, a, mu, us, f in zip(self.x, amp, mean, target, self.held, strict=True):
+            rows.append(f"{x:.6g},{abs(a):.6g},{np.angle(a):.6g},{mu:.6g},{us:.6g},{f:.6g}")
+        (self.out / "bed_layer.csv").write_text("\n".join(rows) + "\n")

@@ -1,0 +1,158 @@
+"""`sph.bed_layer` and `mdbc_velocity: free_slip`: the edge-streaming formula against
+Longuet-Higgins' two limits, the slope fit, the free-slip wall's mirrored velocity, the
+callback's demodulation and relaxation on a prescribed oscillation, and its refusals."""
+
+from __future__ import annotations
+
+import math
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+from test_cli import _one_line_error
+from test_modern import tank
+from typer.testing import CliRunner
+
+from csph_cli.analysis import theory
+from csph_cli.case import CaseError, case_from_dict
+from csph_cli.cli import app
+from csph_cli.model import state as st
+from csph_cli.model.bed_streaming import edge_streaming, local_fit
+from csph_cli.model.boundary_mdbc import mdbc_density
+from csph_cli.run.assemble import bed_layer_of, build_model
+from csph_cli.run.bed_layer import BedStreaming
+from csph_cli.scene import build_scene
+
+
+def test_the_edge_streaming_is_longuet_higgins_standing_and_progressive():
+    d, period, height = 0.3, 1.6, 0.04
+    k = theory.wavenumber(period, d)
+    omega = 2.0 * math.pi / period
+    x = np.linspace(0.05, 2.0, 40)
+    u0 = height * omega / math.sinh(k * d)  # the standing wave's near-bed amplitude / sin kx
+    standing = edge_streaming(u0 * np.sin(k * x) + 0j, u0 * k * np.cos(k * x) + 0j, omega)
+    assert np.allclose(standing, theory.standing_wave_bed_streaming(x, height, period, d),
+                       rtol=1e-12, atol=1e-15)
+    a = 0.5 * height
+    ub = a * omega / math.sinh(k * d)
+    travelling = edge_streaming(ub * np.exp(-1j * k * x), -1j * k * ub * np.exp(-1j * k * x),
+                                omega)
+    eulerian, _ = theory.progressive_bed_streaming(height, omega, k, d)
+    assert np.allclose(travelling, eulerian, rtol=1e-12)
+
+
+def test_the_line_fit_is_exact_for_a_line_and_wraps_across_the_seam():
+    x = (np.arange(50) + 0.5) * 0.04  # a period of 2 m
+    w = np.ones_like(x)
+    value, slope = local_fit(x, 3.0 * x - 1.0, w, 0.17, None)
+    assert np.allclose(slope, 3.0) and np.allclose(value, 3.0 * x - 1.0)  # the ends too
+    k = math.pi
+    wave = np.exp(-1j * k * x)
+    value, slope = local_fit(x, wave, w, 2.0 / 16, 2.0)
+    assert np.all(np.isfinite(slope))  # the ends too: their neighbours lie across the seam
+    assert np.allclose(slope, -1j * k * wave, rtol=1e-3)
+    assert np.allclose(value, wave, rtol=1e-3)
+    gaps = w.copy()
+    gaps[10:14] = 0.0  # stations with nobody in them take no part, but get the line's value
+    value, slope = local_fit(x, np.where(gaps > 0, wave, np.nan), gaps, 0.17, 2.0)
+    assert np.allclose(value[10:14], wave[10:14], rtol=2e-3)  # across a gap of 4
+    assert np.isnan(local_fit(x, wave, gaps, 0.09, 2.0)[1][11:13]).all()
+
+
+def test_free_slip_walls_mirror_only_the_normal_velocity():
+    """Under mdbc_velocity: free_slip a bed particle shows the laminar term its ghost's
+    tangential velocity and the mirror of its normal one: a linear field in the water gives
+    u_shown = u_ghost and w_shown = -w_ghost at the bed (the face carries no shear)."""
+    _, m = tank(boundary="mdbc", viscosity="laminar", nu=1e-3, mdbc_velocity="free_slip")
+    S = m.S
+    fl, bd = S[st.KIND] == st.FLUID, S[st.KIND] == st.FIXED
+    S[st.U, fl] = 0.3 + 2.0 * S[st.Z, fl] - 0.5 * S[st.X, fl]
+    S[st.W, fl] = 0.7 * S[st.X, fl]
+    mdbc_density(S, m.n, m.prm, m.cstart)
+    xg = S[st.X] + 2 * S[st.WD] * S[st.NX]
+    zg = S[st.Z] + 2 * S[st.WD] * S[st.NZ]
+    bed = bd & (np.abs(S[st.NZ] - 1.0) < 1e-12) & (xg > 0.15) & (xg < 0.85)
+    assert bed.sum() > 10
+    x, z = xg[bed], zg[bed]
+    assert np.allclose(S[st.UV, bed], 0.3 + 2.0 * z - 0.5 * x, rtol=0, atol=1e-9)
+    assert np.allclose(S[st.WV, bed], -0.7 * x, rtol=0, atol=1e-9)
+
+
+def _wave_case(**sph):
+    return case_from_dict({
+        "name": "b", "fluid": {"spacing": 0.04, "depth": 0.3},
+        "geometry": {"walls": [[[0.0, 0.0], [2.0, 0.0]]], "periodic": "x"},
+        "initial_wave": {"height": 0.05},
+        "time": {"end": 1.0},
+        "sph": {"mdbc_velocity": "free_slip", "bed_layer": sph}})
+
+
+def test_the_callback_imposes_the_streaming_of_the_oscillation_it_samples():
+    """The band's particles given u = U cos(omega t - k x) + m0 at every sample: after one
+    window the callback finds U's amplitude and phase, m0, and (3/4) U^2 k / omega, and moves
+    the band's u by (u_s - m0) (dt / tau + dt^2 / tau^2) (its first relaxation and held
+    parts); particles above the band are left alone."""
+    case = _wave_case(window=1, relaxation=2.0)
+    scene = build_scene(case)
+    model = build_model(case, scene)
+    spec = bed_layer_of(case, scene)
+    cb = BedStreaming(model, spec)
+    S = model.S
+    fluid = S[st.KIND] == st.FLUID
+    band = fluid & (S[st.Z] < spec.bed_z + spec.thickness)
+    assert band.sum() > 50 and (fluid & ~band).sum() > 100
+    k, omega, big_u, m0 = spec.wavenumber, spec.omega, 0.1, -0.003
+    for i in range(cb.n_samples):
+        t = i * cb.interval
+        S[st.U, fluid] = big_u * np.cos(omega * t - k * S[st.X, fluid]) + m0
+        cb(SimpleNamespace(model=model))
+        before = big_u * np.cos(omega * t - k * S[st.X]) + m0
+    amp, mean, target = cb.last
+    us = 0.75 * big_u ** 2 * k / omega
+    assert np.allclose(np.abs(amp), big_u, rtol=0.02)
+    assert np.allclose(mean, m0, atol=1e-4 * big_u)
+    assert np.allclose(target, us, rtol=0.02)  # stations 2 dx wide at dx 0.04
+    moved = S[st.U] - before
+    tau = 2.0 * 2.0 * math.pi / omega
+    step = (us - m0) * (cb.interval / tau + (cb.interval / tau) ** 2)
+    assert np.allclose(moved[band], step, rtol=0.05)
+    assert np.all(moved[fluid & ~band] == 0.0)
+
+
+def test_a_checkpoint_keeps_the_window():
+    case = _wave_case()
+    scene = build_scene(case)
+    model = build_model(case, scene)
+    cb = BedStreaming(model, bed_layer_of(case, scene))
+    for _ in range(5):
+        cb(SimpleNamespace(model=model))
+    again = BedStreaming(model, bed_layer_of(case, scene))
+    again.restore(cb.state())
+    assert again.taken == 5 and np.array_equal(again.held, cb.held)
+    assert np.array_equal(np.isnan(again.ring), np.isnan(cb.ring))
+    assert np.allclose(again.ring[np.isfinite(cb.ring)], cb.ring[np.isfinite(cb.ring)])
+
+
+@pytest.mark.parametrize("sph, words", [
+    ({"bed_layer": {}}, ("sph.bed_layer", "free_slip")),
+    ({"mdbc_velocity": "free_slip", "bed_layer": {"thickness": 5.0}},
+     ("sph.bed_layer.thickness", "half the depth")),
+])
+def test_a_bed_layer_that_cannot_work_is_refused(tmp_path, sph, words):
+    path = tmp_path / "c.yaml"
+    import yaml
+
+    path.write_text(yaml.safe_dump({
+        "name": "c", "fluid": {"spacing": 0.04, "depth": 0.3},
+        "geometry": {"walls": [[[0.0, 0.0], [2.0, 0.0]]], "periodic": "x"},
+        "initial_wave": {"height": 0.05}, "time": {"end": 1.0}, "sph": sph}))
+    _one_line_error(CliRunner().invoke(app, ["check", str(path)]), *words)
+
+
+def test_a_bed_layer_needs_a_wave_period():
+    with pytest.raises(CaseError, match="wave period"):
+        case_from_dict({
+            "name": "c", "fluid": {"spacing": 0.04, "depth": 0.3},
+            "geometry": {"walls": [[[0.0, 0.0], [2.0, 0.0]]], "periodic": "x"},
+            "time": {"end": 1.0},
+            "sph": {"mdbc_velocity": "free_slip", "bed_layer": {}}})
