@@ -90,7 +90,7 @@ def _wave_case(**sph):
 def test_the_callback_imposes_the_streaming_of_the_oscillation_it_samples():
     """The band's particles given u = U cos(omega t - k x) + m0 at every sample: after one
     window the callback finds U's amplitude and phase, m0, and (3/4) U^2 k / omega, and moves
-    the band's u by (u_s - m0) (dt / tau + dt^2 / tau^2) (its first relaxation and held
+    the band's u by (u_s - m0) (dt / tau + dt^2 / tau_i^2) (its first relaxation and held
     parts); particles above the band are left alone."""
     case = _wave_case(window=1, relaxation=2.0)
     scene = build_scene(case)
@@ -114,7 +114,7 @@ def test_the_callback_imposes_the_streaming_of_the_oscillation_it_samples():
     assert np.allclose(target, us, rtol=0.02)  # stations 2 dx wide at dx 0.04
     moved = S[st.U] - before
     tau = 2.0 * 2.0 * math.pi / omega
-    step = (us - m0) * (cb.interval / tau + (cb.interval / tau) ** 2)
+    step = (us - m0) * (cb.interval / tau + (cb.interval / (cb.INTEGRAL_TIME * tau)) ** 2)
     assert np.allclose(moved[band], step, rtol=0.05)
     assert np.all(moved[fluid & ~band] == 0.0)
 

@@ -33,13 +33,19 @@ class BedStreaming(Callback):
     """Samples the band's mean u at stations along the bed `samples_per_period` times a period;
     over the last `window` periods it takes each station's first harmonic U and mean M, the
     edge streaming u_s from U and dU/dx, and moves the band's u each sample by (u_s - M) dt /
-    tau plus a held acceleration F dt, F += (u_s - M) dt / tau^2 (tau = relaxation periods).
+    tau plus a held acceleration F dt, F += (u_s - M) dt / tau_i^2 (tau = relaxation periods,
+    tau_i = INTEGRAL_TIME tau).
 
     The edge streaming is a velocity condition, not a force: the band's momentum goes on into
     the water above it as fast as the scheme's viscosity carries it, and a relaxation alone
     settles short of u_s by that loss (0.76 of it on the progressive rung at dx 0.02). The held
     part F grows until it carries that loss, so the band's mean reaches u_s. Nothing is imposed
     until a whole window is in."""
+
+    # the held part's time over the relaxation's: with M's lag of half a period, 1 overshoots
+    # by 0.55 (measured on the progressive rung: a slow oscillation of 4-5 periods), 2.5 by
+    # about 7 % (a model of the loop, docs/theory/bed-layer.md)
+    INTEGRAL_TIME = 2.5
 
     stateful = True
     samples_per_period = 32
@@ -69,6 +75,7 @@ class BedStreaming(Callback):
         self._count = np.zeros(nst)
         self.held = np.zeros(nst)  # F, the held acceleration per station (m/s2)
         self.last = None  # the last window's (U, M, u_s) per station
+        self.history = []  # per sample once imposing: t and the stations' mean M, u_s, F
 
     def __call__(self, sim) -> None:
         m, spec = self.model, self.spec
@@ -94,10 +101,13 @@ class BedStreaming(Callback):
         ok = np.isfinite(target) & np.isfinite(mean) & (self.band_top > -np.inf)
         tau = spec.relaxation * 2.0 * math.pi / spec.omega
         error = np.where(ok, target - mean, 0.0)
-        self.held += error * self.interval / tau ** 2
+        self.held += error * self.interval / (self.INTEGRAL_TIME * tau) ** 2
         du = np.where(ok, error / tau + self.held, 0.0) * self.interval
         nudge_bed_band(m.S, m.n, spec.x0, self.width, self.band_top, du)
         self.last = (amp, mean, np.where(ok, target, np.nan))
+        if ok.any():
+            self.history.append((sim.model.t, float(mean[ok].mean()), float(target[ok].mean()),
+                                 float(self.held[ok].mean())))
 
     def state(self):
         return {"ring": np.where(np.isfinite(self.ring), self.ring, 1e300).tolist(),
@@ -114,7 +124,8 @@ class BedStreaming(Callback):
 
     def finalize(self, sim) -> None:
         """bed_layer.csv: each station's near-bed amplitude and phase, its band's mean and the
-        edge streaming imposed, over the last window."""
+        edge streaming imposed, over the last window; bed_layer_history.csv: their means over
+        the stations at every sample since the first window (how the band came to u_s)."""
         if self.out is None or self.last is None:
             return
         amp, mean, target = self.last
@@ -122,3 +133,6 @@ class BedStreaming(Callback):
         for x, a, mu, us, f in zip(self.x, amp, mean, target, self.held, strict=True):
             rows.append(f"{x:.6g},{abs(a):.6g},{np.angle(a):.6g},{mu:.6g},{us:.6g},{f:.6g}")
         (self.out / "bed_layer.csv").write_text("\n".join(rows) + "\n")
+        lines = ["t_s,band_mean_m_s,edge_streaming_m_s,held_m_s2"]
+        lines += [f"{t:.6g},{mu:.6g},{us:.6g},{f:.6g}" for t, mu, us, f in self.history]
+        (self.out / "bed_layer_history.csv").write_text("\n".join(lines) + "\n")
