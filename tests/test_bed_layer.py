@@ -41,6 +41,23 @@ def test_the_edge_streaming_is_longuet_higgins_standing_and_progressive():
     assert np.allclose(travelling, eulerian, rtol=1e-12)
 
 
+def test_at_a_wall_the_flumes_frame_gives_the_theorys_seaward_streaming():
+    """A standing wave against a wall at x_W, in the flume's frame (u positive towards the
+    wall): the imposed streaming, turned seaward as `csph validate streaming` reads it, is the
+    theory's (x_w = x_W - x, positive seaward): towards the wall within L/4 of it."""
+    from csph_cli.workflows.validate.streaming import seaward
+
+    d, period, a, wall = 0.3, 2.41, 0.05, 8.0
+    k, omega = theory.wavenumber(period, d), 2.0 * math.pi / period
+    x = np.linspace(5.0, 7.95, 30)
+    u0 = a * omega / math.sinh(k * d)
+    flume = edge_streaming(u0 * np.sin(k * (wall - x)) + 0j,
+                           -k * u0 * np.cos(k * (wall - x)) + 0j, omega)
+    assert np.all(flume[wall - x < 0.2 * math.pi / k] > 0)  # towards the wall near it
+    assert np.allclose(seaward(flume), theory.standing_wave_bed_streaming(wall - x, a, period, d),
+                       rtol=1e-12, atol=1e-15)
+
+
 def test_the_line_fit_is_exact_for_a_line_and_wraps_across_the_seam():
     x = (np.arange(50) + 0.5) * 0.04  # a period of 2 m
     w = np.ones_like(x)

@@ -270,7 +270,7 @@ class BedLayer(_Model):
     type: Literal["longuet_higgins"] = "longuet_higgins"
     # the band's height above the bed, in spacings: the fluid rows whose mean is relaxed
     thickness: Annotated[float, Strict(), Field(gt=0, le=10)] = 2.0
-    relaxation: Annotated[float, Strict(), Field(gt=0, le=100)] = 1.0  # periods
+    relaxation: Annotated[float, Strict(), Field(gt=0, le=100)] = 0.25  # periods
     window: Annotated[int, Strict(), Field(ge=1, le=20)] = 1  # periods of each demodulation
 
 

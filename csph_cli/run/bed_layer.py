@@ -31,21 +31,20 @@ class BedLayerSpec:
 
 class BedStreaming(Callback):
     """Samples the band's mean u at stations along the bed `samples_per_period` times a period;
-    over the last `window` periods it takes each station's first harmonic U and mean M, the
-    edge streaming u_s from U and dU/dx, and moves the band's u each sample by (u_s - M) dt /
-    tau plus a held acceleration F dt, F += (u_s - M) dt / tau_i^2 (tau = relaxation periods,
-    tau_i = INTEGRAL_TIME tau).
+    over the last `window` periods it takes each station's first and second harmonics, the
+    edge streaming u_s from the first, U, and dU/dx, and the band's mean now, M: the last
+    quarter period's with both harmonics taken out. Each sample it moves the band's u by
+    (u_s - M) dt / tau plus a held acceleration F dt, F += (u_s - M) dt / tau_i^2 (tau =
+    relaxation periods, tau_i = INTEGRAL_TIME tau).
 
     The edge streaming is a velocity condition, not a force: the band's momentum goes on into
-    the water above it as fast as the scheme's viscosity carries it, and a relaxation alone
-    settles short of u_s by that loss (0.76 of it on the progressive rung at dx 0.02). The held
-    part F grows until it carries that loss, so the band's mean reaches u_s. Nothing is imposed
-    until a whole window is in."""
+    the water above it as fast as the scheme carries it (a closed cell's return flow, its
+    viscosity), and a relaxation alone settles short of u_s by that loss. The held part F grows
+    until it carries the loss, so the band's mean reaches u_s. Nothing is imposed until a whole
+    window is in."""
 
-    # the held part's time over the relaxation's: with M's lag of half a period, 1 overshoots
-    # by 0.55 (measured on the progressive rung: a slow oscillation of 4-5 periods), 2.5 by
-    # about 7 % (a model of the loop, docs/theory/bed-layer.md)
-    INTEGRAL_TIME = 2.5
+    # the held part's time over the relaxation's (docs/theory/bed-layer.md: a model of the loop)
+    INTEGRAL_TIME = 3.0
 
     stateful = True
     samples_per_period = 32
@@ -66,7 +65,6 @@ class BedStreaming(Callback):
         self.band_top = np.where(flat, spec.bed_z + spec.thickness, -np.inf)
         self.n_samples = self.samples_per_period * spec.window
         self.ring = np.full((self.n_samples, nst), np.nan)
-        self.phase = np.exp(-1j * spec.omega * self.interval * np.arange(self.n_samples))
         self.taken = 0
         # half the fit's reach: a sixteenth of a wave length, and four stations at least (the
         # cubic's five stations at a closed flume's ends)
@@ -85,22 +83,29 @@ class BedStreaming(Callback):
         self.taken += 1
         if self.taken < self.n_samples:
             return
-        # sample k of the ring was taken at t_k = (taken - n + k') dt for its place k' in time
-        first = self.taken % self.n_samples  # the oldest sample's slot
-        ring = np.roll(self.ring, -first, axis=0)
-        t0 = (self.taken - self.n_samples) * self.interval
+        # the ring in time order: sample j of it was taken at t0 + j dt
+        ring = np.roll(self.ring, -(self.taken % self.n_samples), axis=0)
+        t = (self.taken - self.n_samples + np.arange(self.n_samples)) * self.interval
         valid = np.isfinite(ring).all(axis=0)
-        amp = (2.0 / self.n_samples) * np.exp(-1j * spec.omega * t0) * (
-            self.phase[:, None] * np.where(np.isfinite(ring), ring, 0.0)).sum(axis=0)
-        mean = np.where(valid, np.where(valid, ring, 0.0).mean(axis=0), np.nan)
+        u = np.where(valid, ring, 0.0)
+        first = (2.0 / self.n_samples) * (np.exp(-1j * spec.omega * t) @ u)
+        second = (2.0 / self.n_samples) * (np.exp(-2j * spec.omega * t) @ u)
+        # the band's mean now: the last quarter period with both harmonics taken out, so the
+        # loop waits an eighth of a period for what it did, not half a window
+        rest = u - np.real(np.outer(np.exp(1j * spec.omega * t), first)
+                           + np.outer(np.exp(2j * spec.omega * t), second))
+        now = rest[-self.samples_per_period // 4:].mean(axis=0)
         weight = valid.astype(float)
-        amp, slope = local_fit(self.x, np.where(valid, amp, np.nan), weight, self.half_width,
-                                spec.period_length)
-        mean, _ = local_fit(self.x, mean, weight, self.half_width, spec.period_length)
+        amp, slope = local_fit(self.x, np.where(valid, first, np.nan), weight, self.half_width,
+                               spec.period_length)
+        now, _ = local_fit(self.x, np.where(valid, now, np.nan), weight, self.half_width,
+                           spec.period_length)
+        mean, _ = local_fit(self.x, np.where(valid, u.mean(axis=0), np.nan), weight,
+                            self.half_width, spec.period_length)
         target = edge_streaming(amp, slope, spec.omega)
-        ok = np.isfinite(target) & np.isfinite(mean) & (self.band_top > -np.inf)
+        ok = np.isfinite(target) & np.isfinite(now) & (self.band_top > -np.inf)
         tau = spec.relaxation * 2.0 * math.pi / spec.omega
-        error = np.where(ok, target - mean, 0.0)
+        error = np.where(ok, target - now, 0.0)
         self.held += error * self.interval / (self.INTEGRAL_TIME * tau) ** 2
         du = np.where(ok, error / tau + self.held, 0.0) * self.interval
         nudge_bed_band(m.S, m.n, spec.x0, self.width, self.band_top, du)

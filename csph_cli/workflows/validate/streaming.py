@@ -4,9 +4,10 @@ Longuet-Higgins (1953), and its cells against L/4 (Carter, Liu & Mei 1973).
 The flume is the breakwater study's vertical-wall case (flap at x = 0, wall at 8 m, d 0.3 m,
 T 2.41 s, H 0.06 m) with an absorbing paddle, so that the standing wave is steady, and the
 streaming averaged over 10 periods from 9 T. In each of the lowest rows of the averaging grid the
-period-mean u(x) over the wave length in front of the wall is fitted by least squares with
+period-mean seaward velocity -u(x) (the theory's direction: away from the wall) over the wave
+length in front of the wall is fitted by least squares with
 
-    u = A sin(2 k x_w) + B cos(2 k x_w) + C,      x_w = wall - x,
+    -u = A sin(2 k x_w) + B cos(2 k x_w) + C,      x_w = wall - x,
 
 period by period (the spread of the N fits is A's standard error), against
 A_LH = -(3/8) a^2 omega k / sinh^2(kd) (analysis/theory.py), a the standing wave's amplitude at
@@ -73,6 +74,12 @@ def standing_amplitude(run_dir: Path, t_lo: float, t_hi: float, k: float) -> dic
     return {"a": 0.5 * env["H_max"], "Kr": env["Kr"]}
 
 
+def seaward(u_flume: np.ndarray) -> np.ndarray:
+    """The mean flow away from the wall, the theory's direction (x_w = wall - x grows seaward),
+    from the flume's u (positive towards +x, the wall)."""
+    return -np.asarray(u_flume)
+
+
 def fit_row(xw: np.ndarray, u: np.ndarray, kappa: float) -> tuple[float, float, float]:
     """(A, B, C) of u = A sin(kappa x_w) + B cos(kappa x_w) + C, NaNs left out."""
     ok = np.isfinite(u)
@@ -101,7 +108,7 @@ def measure(run_dir: Path) -> dict:
     L = 2 * math.pi / k
     with xr.open_dataset(run_dir / "streaming.nc") as ds:
         x, z = ds["x"].values, ds["z"].values
-        u_k = ds["u_period"].values
+        u_k = seaward(ds["u_period"].values)
         complete = ds["period_complete"].values.astype(bool)
         t_lo, t_hi = float(ds.attrs["window_start_s"]), float(ds.attrs["window_end_s"])
     u_k = u_k[complete] if complete.sum() >= 2 else u_k
@@ -159,7 +166,7 @@ def figure_of(results: list[dict], out: Path) -> str:
         ax.axvline(q * results[0]["quarter_L"], color="0.8", lw=0.6)
     ax.axhline(0, color="0.5", lw=0.5)
     ax.set_xlabel("distance from the wall (m); grey: every L/4")
-    ax.set_ylabel("period-mean u near the bed (m/s)")
+    ax.set_ylabel("period-mean seaward velocity -u near the bed (m/s)")
     ax.legend(fontsize=7)
     save(fig, out / "bed_streaming.png")
     return "bed_streaming.png"
@@ -191,8 +198,9 @@ def run_streaming(out: Path, schemes=("paper", "modern"), spacing: float | None 
         "# Validation: steady streaming at a vertical wall", "",
         __doc__.split("\n\n", 1)[1].strip(), "",
         markdown_table(HEADER, rows), "",
-        "A: the fitted amplitude of sin(2 k x_w) in the row where it is largest (negative: "
-        "towards the wall near it, i.e. from the nodes to the antinodes, as the theory). "
+        "A: the fitted amplitude of sin(2 k x_w) of the seaward mean flow (-u) in the row where "
+        "it is largest (negative: towards the wall near it, i.e. from the nodes to the "
+        "antinodes, as the theory). "
         "A / LH (a): against the theory with the measured standing amplitude; (H): with the "
         "target's. SE: the spread of the period-by-period fits / sqrt(N).", "",
         f"![bed streaming]({fig})", ""]))
