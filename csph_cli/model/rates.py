@@ -71,11 +71,13 @@ def compute_rates(S, n, prm, cstart):
     reach = int(prm[CELL_REACH])
     segments = row_segments(prm)
     support2 = 4.0 * h * h
+    inv_h = 1.0 / h  # q = r / h by a product: a division less per pair
     for a in prange(n):
         if S[KIND, a] != FLUID:
             continue
         xa, za, ua, wa = S[X, a], S[Z, a], S[U, a], S[W, a]
         rho_a, p_a, c_a = S[RHO, a], S[P, a], S[C, a]
+        pr2_a = p_a / (rho_a * rho_a)  # once a particle, not once a pair
         drho = 0.0
         ax = 0.0
         az = 0.0
@@ -109,26 +111,27 @@ def compute_rates(S, n, prm, cstart):
                     if r2 >= support2 or b == a:
                         continue
                     r = math.sqrt(r2)
-                    q = r / h
+                    q = r * inv_h
                     grad_f = cubic_grad_factor(q, r, h, sigma)
                     m_b, rho_b = S[MASS, b], S[RHO, b]
                     du = ua - S[U, b]
                     dw = wa - S[W, b]
                     vdotr = du * dx + dw * dz
                     rho_bar = 0.5 * (rho_a + rho_b)
-                    pi_ab = artificial_viscosity(vdotr, r2, h, eta2, rho_bar,
+                    inv_r2e = 1.0 / (r2 + eta2)  # shared by eq. (6) and the signal speed
+                    pi_ab = artificial_viscosity(vdotr, inv_r2e, h, rho_bar,
                                                  0.5 * (c_a + S[C, b]), alpha, beta)
                     drho += continuity_term(m_b, grad_f, du, dw, dx, dz)
                     if delta > 0.0:
                         drho += density_diffusion_term(delta, h, c_ref, m_b / rho_b, rho_a,
                                                        rho_b, grad_f, r2, eta2)
-                    s = momentum_factor(m_b, p_a, rho_a, S[P, b], rho_b, pi_ab, grad_f)
+                    s = momentum_factor(m_b, pr2_a, S[P, b] / (rho_b * rho_b), pi_ab, grad_f)
                     ax += s * dx
                     az += s * dz
                     w_ab = cubic_w(q, sigma)
                     vx += xsph_term(m_b, rho_bar, -du, w_ab)
                     vz += xsph_term(m_b, rho_bar, -dw, w_ab)
-                    vsig = max(vsig, viscous_signal(vdotr, r2, h, eta2))
+                    vsig = max(vsig, viscous_signal(vdotr, inv_r2e, h))
         ax += gx
         az += gz
         S[DRHO, a] = drho

@@ -10,18 +10,19 @@ def continuity_term(m_b, grad_f, du, dw, dx, dz):
 
 
 @kernel
-def artificial_viscosity(vdotr, r2, h, eta2, rho_bar, c_bar, alpha, beta):
-    """Eqs. (5)-(7): Monaghan's Pi_ab, zero for separating pairs."""
+def artificial_viscosity(vdotr, inv_r2e, h, rho_bar, c_bar, alpha, beta):
+    """Eqs. (5)-(7): Monaghan's Pi_ab, zero for separating pairs; inv_r2e = 1 / (r^2 + eta^2)."""
     if vdotr >= 0.0:
         return 0.0
-    phi = h * vdotr / (r2 + eta2)
+    phi = h * vdotr * inv_r2e
     return (-alpha * c_bar * phi + beta * phi * phi) / rho_bar
 
 
 @kernel
-def momentum_factor(m_b, p_a, rho_a, p_b, rho_b, pi_ab, grad_f):
-    """Eq. (4): the scalar s with (Du/Dt)_a += s (r_a - r_b), pressure plus viscosity."""
-    return -m_b * (p_a / (rho_a * rho_a) + p_b / (rho_b * rho_b) + pi_ab) * grad_f
+def momentum_factor(m_b, pr2_a, pr2_b, pi_ab, grad_f):
+    """Eq. (4): the scalar s with (Du/Dt)_a += s (r_a - r_b), pressure plus viscosity, with
+    pr2 = P / rho^2 of each particle."""
+    return -m_b * (pr2_a + pr2_b + pi_ab) * grad_f
 
 
 @kernel
@@ -41,9 +42,9 @@ def xsph_term(m_b, rho_bar, dv, w_ab):
 
 
 @kernel
-def viscous_signal(vdotr, r2, h, eta2):
+def viscous_signal(vdotr, inv_r2e, h):
     """|h u_ab . r_ab / (r_ab^2 + eta^2)|: the viscous term of the time-step rule."""
-    return abs(h * vdotr / (r2 + eta2))
+    return abs(h * vdotr * inv_r2e)
 
 
 @kernel

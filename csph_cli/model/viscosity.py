@@ -16,8 +16,8 @@ def laminar_viscosity(m_b, nu, rho_a, rho_b, grad_f, r2, inv_r2e):
 @kernel
 def artificial_viscosity_pair(vdotr, inv_r2e, h, rho_a, rho_b, c_a, c_b, alpha, beta):
     """Eqs. (5)-(7) with 1 / (r^2 + eta^2) given: Pi_ab = (-alpha c_ab phi + beta phi^2) /
-    rho_ab, phi = h u_ab . r_ab / (r^2 + eta^2), zero for separating pairs (the same value as
-    terms.artificial_viscosity, one division fewer)."""
+    rho_ab, phi = h u_ab . r_ab / (r^2 + eta^2), zero for separating pairs (terms.
+    artificial_viscosity with the pair's sums in place of its means)."""
     if vdotr >= 0.0:
         return 0.0
     phi = h * vdotr * inv_r2e
