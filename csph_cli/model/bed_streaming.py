@@ -53,25 +53,33 @@ def edge_streaming(amplitude: np.ndarray, gradient: np.ndarray, omega: float) ->
 
 def local_fit(x: np.ndarray, f: np.ndarray, weight: np.ndarray, half_width: float,
               period: float | None) -> tuple[np.ndarray, np.ndarray]:
-    """(f, d f / dx) at each x from a weighted cubic fitted over the stations within half_width
-    (across the seam where the flume is periodic, `period` its length): the noise of a few
-    particles a station averaged out over the fit's reach. A cubic, because a straight line's
-    value and slope of a sine over +-22.5 degrees are 2.6 % and 1.5 % short, and the streaming
-    goes as their product; the cubic's are within 0.05 %. nan where fewer than five stations
-    with weight lie in reach."""
-    value = np.full(x.shape, np.nan, dtype=f.dtype)
-    slope = np.full(x.shape, np.nan, dtype=f.dtype)
-    for j in range(x.size):
-        d = x - x[j]
-        if period is not None:
-            d = (d + 0.5 * period) % period - 0.5 * period
-        near = (np.abs(d) <= half_width) & (weight > 0) & np.isfinite(f)
-        if np.count_nonzero(near) < 5:
-            continue
-        s = d[near] / half_width  # scaled, so the normal equations stay well conditioned
-        root_w = np.sqrt(weight[near])
-        basis = np.stack([np.ones_like(s), s, s * s, s * s * s], axis=1) * root_w[:, None]
-        coef, *_ = np.linalg.lstsq(basis, f[near] * root_w, rcond=None)
-        value[j] = coef[0]
-        slope[j] = coef[1] / half_width
+    """(f, d f / dx) at each of the evenly spaced stations x from a weighted cubic fitted over
+    the stations within half_width (across the seam where the flume is periodic, `period` its
+    length, the stations then spanning it): the noise of a few particles a station averaged
+    out over the fit's reach. A cubic, because a straight line's value and slope of a sine over
+    +-22.5 degrees are 2.6 % and 1.5 % short, and the streaming goes as their product; the
+    cubic's are within 0.05 %. nan where fewer than five stations with weight lie in reach."""
+    n = x.size
+    step = (x[-1] - x[0]) / (n - 1) if n > 1 else half_width
+    # a station is in reach once, even where the period is short beside the fit
+    reach = min(int(half_width / step + 1e-9), (n - 1) // 2 if period is not None else n - 1)
+    offsets = np.arange(-reach, reach + 1)
+    index = np.arange(n)[:, None] + offsets[None, :]  # (station, neighbour)
+    inside = (index >= 0) & (index < n)
+    if period is not None:
+        index, inside = index % n, np.ones_like(inside)
+    index = np.clip(index, 0, n - 1)
+    good = (weight > 0) & np.isfinite(f)
+    w = np.where(inside & good[index], weight[index], 0.0)
+    s = offsets * step / half_width  # scaled, so the normal equations stay well conditioned
+    powers = s[:, None] ** np.arange(7)  # (neighbour, s^0 .. s^6)
+    normal = (w @ powers)[:, np.arange(4)[:, None] + np.arange(4)[None, :]]  # (station, 4, 4)
+    rhs = np.einsum("ji,ik->jk", w * np.where(good, f, 0.0)[index], powers[:, :4])
+    value = np.full(n, np.nan, dtype=np.result_type(f, float))
+    slope = np.full(n, np.nan, dtype=np.result_type(f, float))
+    enough = (w > 0).sum(axis=1) >= 5
+    if enough.any():
+        coef = np.linalg.solve(normal[enough], rhs[enough][:, :, None])[:, :, 0]
+        value[enough] = coef[:, 0]
+        slope[enough] = coef[:, 1] / half_width
     return value, slope
