@@ -173,3 +173,27 @@ def test_a_bed_layer_needs_a_wave_period():
             "geometry": {"walls": [[[0.0, 0.0], [2.0, 0.0]]], "periodic": "x"},
             "time": {"end": 1.0},
             "sph": {"mdbc_velocity": "free_slip", "bed_layer": {}}})
+
+
+@pytest.mark.slow
+def test_the_band_is_held_at_the_streaming_of_a_progressive_wave(tmp_path):
+    """`csph validate progressive_streaming`'s flume at dx 2 / 64 m with bed_layer: over the
+    window (periods 6-16) the band's mean is the streaming it imposes within 10 %, and that is
+    Longuet-Higgins' Eulerian form of the band's own near-bed amplitude (3/4) |U|^2 k / omega
+    within 5 %."""
+    from csph_cli.run.runner import run_case
+    from csph_cli.workflows.validate import progressive as pg
+
+    dx = 2.0 / 64
+    sph = {"mdbc_velocity": "free_slip", "bed_layer": {}}
+    run = run_case(case_from_dict(pg.case_data(dx, sph, tmp_path)), progress=False)
+    assert run.summary["status"] == "ok"
+    history = np.genfromtxt(tmp_path / "bed_layer_history.csv", delimiter=",", names=True)
+    k, omega = pg.wave()
+    window = history["t_s"] > pg.FROM * 2.0 * math.pi / omega
+    imposed = history["edge_streaming_m_s"][window].mean()
+    assert history["band_mean_m_s"][window].mean() == pytest.approx(imposed, rel=0.10)
+    last = np.genfromtxt(tmp_path / "bed_layer.csv", delimiter=",", names=True)
+    ok = np.isfinite(last["edge_streaming_m_s"])
+    form = 0.75 * np.mean(last["amplitude_m_s"][ok] ** 2) * k / omega
+    assert np.mean(last["edge_streaming_m_s"][ok]) == pytest.approx(form, rel=0.05)
