@@ -178,9 +178,10 @@ def test_a_bed_layer_needs_a_wave_period():
 @pytest.mark.slow
 def test_the_band_is_held_at_the_streaming_of_a_progressive_wave(tmp_path):
     """`csph validate progressive_streaming`'s flume at dx 2 / 64 m with bed_layer: over the
-    window (periods 6-16) the band's mean is the streaming it imposes within 10 %, and that is
-    Longuet-Higgins' Eulerian form of the band's own near-bed amplitude (3/4) |U|^2 k / omega
-    within 5 %."""
+    window (periods 6-16) the band's mean is the streaming it imposes within 10 %, and what it
+    imposes is Longuet-Higgins' of the band's own oscillation within 3 %: split into the waves
+    travelling each way, U = A exp(-ikx) + B exp(ikx), (3/4) (|A|^2 - |B|^2) k / omega (the
+    linear start leaves a backward wave of 0.17 of the forward one here)."""
     from csph_cli.run.runner import run_case
     from csph_cli.workflows.validate import progressive as pg
 
@@ -195,5 +196,9 @@ def test_the_band_is_held_at_the_streaming_of_a_progressive_wave(tmp_path):
     assert history["band_mean_m_s"][window].mean() == pytest.approx(imposed, rel=0.10)
     last = np.genfromtxt(tmp_path / "bed_layer.csv", delimiter=",", names=True)
     ok = np.isfinite(last["edge_streaming_m_s"])
-    form = 0.75 * np.mean(last["amplitude_m_s"][ok] ** 2) * k / omega
-    assert np.mean(last["edge_streaming_m_s"][ok]) == pytest.approx(form, rel=0.05)
+    x = last["x_m"][ok]
+    u = last["amplitude_m_s"][ok] * np.exp(1j * last["phase_rad"][ok])
+    (ahead, back), *_ = np.linalg.lstsq(np.column_stack([np.exp(-1j * k * x),
+                                                         np.exp(1j * k * x)]), u, rcond=None)
+    form = 0.75 * (abs(ahead) ** 2 - abs(back) ** 2) * k / omega
+    assert np.mean(last["edge_streaming_m_s"][ok]) == pytest.approx(form, rel=0.03)
