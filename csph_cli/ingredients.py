@@ -210,8 +210,8 @@ INGREDIENTS = (
     Ingredient("bed_layer", Section("BedLayer", optional=True), None, None,
                "the bed's Stokes-layer streaming imposed on the near-bed band over a free-slip "
                "bed (type, thickness in spacings, relaxation and window in periods), or none",
-               "run/bed_layer.py (a callback between steps: model/bed_streaming.py's "
-               "sample_bed_band and nudge_bed_band), not the parameter array"),
+               "run/bed_layer.py (a callback between steps): bed_streaming.sample_bed_band, "
+               "nudge_bed_band; not the parameter array"),
     Ingredient("integrator", Choice(("predictor_corrector", "symplectic", "pec")),
                "predictor_corrector", "pec",
                "eqs. (13)-(17), the symplectic position Verlet, or predict-evaluate-correct",

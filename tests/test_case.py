@@ -184,7 +184,7 @@ def test_unknown_key_top_level_and_nested():
         "c.yaml: sph.foo: unknown key; allowed: scheme, kernel, h_factor, sound_speed_factor, "
         "gamma, viscosity, alpha, beta, wall_viscosity, nu, xsph, shepard_every, shepard_form, "
         "boundary, paddle_boundary, mdbc_guard, mdbc_velocity, boundary_layers, lj, "
-        "density_diffusion, integrator, shifting, cfl, out_of_range, density_range")
+        "density_diffusion, bed_layer, integrator, shifting, cfl, out_of_range, density_range")
     data = minimal_dict()
     data["sph"] = {"lj": {"n3": 1}}
     assert dict_error(data) == "c.yaml: sph.lj.n3: unknown key; allowed: n1, n2, D"
