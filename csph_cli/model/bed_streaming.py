@@ -8,8 +8,17 @@ import math
 
 import numpy as np
 
-from .jit import parallel, prange, serial
+from .jit import kernel, parallel, prange, serial
 from .state import FLUID, KIND, U, X, Z
+
+
+@kernel
+def band_station(S, i, x0, width, band_top):
+    """The station whose band fluid particle i is in, or -1."""
+    j = int(math.floor((S[X, i] - x0) / width))
+    if 0 <= j < band_top.shape[0] and S[Z, i] < band_top[j]:
+        return j
+    return -1
 
 
 @serial
@@ -24,8 +33,8 @@ def sample_bed_band(S, n, x0, width, band_top, sum_u, count):
     for i in range(n):
         if S[KIND, i] != FLUID:
             continue
-        j = int(math.floor((S[X, i] - x0) / width))
-        if 0 <= j < nst and S[Z, i] < band_top[j]:
+        j = band_station(S, i, x0, width, band_top)
+        if j >= 0:
             sum_u[j] += S[U, i]
             count[j] += 1.0
 
@@ -34,12 +43,11 @@ def sample_bed_band(S, n, x0, width, band_top, sum_u, count):
 def nudge_bed_band(S, n, x0, width, band_top, du):
     """u += du[station] for every fluid particle in a station's band: the relaxation's impulse
     over one sampling interval (no race: each particle writes only its own u)."""
-    nst = du.shape[0]
     for i in prange(n):
         if S[KIND, i] != FLUID:
             continue
-        j = int(math.floor((S[X, i] - x0) / width))
-        if 0 <= j < nst and S[Z, i] < band_top[j]:
+        j = band_station(S, i, x0, width, band_top)
+        if j >= 0:
             S[U, i] += du[j]
 
 
@@ -58,7 +66,8 @@ def local_fit(x: np.ndarray, f: np.ndarray, weight: np.ndarray, half_width: floa
     length, the stations then spanning it): the noise of a few particles a station averaged
     out over the fit's reach. A cubic, because a straight line's value and slope of a sine over
     +-22.5 degrees are 2.6 % and 1.5 % short, and the streaming goes as their product; the
-    cubic's are within 0.05 %. nan where fewer than five stations with weight lie in reach."""
+    cubic's are within 0.05 %. nan where fewer than five stations with weight lie in reach.
+    f may be (n, m): its columns, fitted over the same stations, share one solve."""
     n = x.size
     step = (x[-1] - x[0]) / (n - 1) if n > 1 else half_width
     # a station is in reach once, even where the period is short beside the fit
@@ -69,17 +78,20 @@ def local_fit(x: np.ndarray, f: np.ndarray, weight: np.ndarray, half_width: floa
     if period is not None:
         index, inside = index % n, np.ones_like(inside)
     index = np.clip(index, 0, n - 1)
-    good = (weight > 0) & np.isfinite(f)
+    column = f.ndim == 1
+    f = f[:, None] if column else f
+    good = (weight > 0) & np.isfinite(f).all(axis=1)
     w = np.where(inside & good[index], weight[index], 0.0)
     s = offsets * step / half_width  # scaled, so the normal equations stay well conditioned
     powers = s[:, None] ** np.arange(7)  # (neighbour, s^0 .. s^6)
     normal = (w @ powers)[:, np.arange(4)[:, None] + np.arange(4)[None, :]]  # (station, 4, 4)
-    rhs = np.einsum("ji,ik->jk", w * np.where(good, f, 0.0)[index], powers[:, :4])
-    value = np.full(n, np.nan, dtype=np.result_type(f, float))
-    slope = np.full(n, np.nan, dtype=np.result_type(f, float))
+    weighted = w[:, :, None] * np.where(good[:, None], f, 0.0)[index]  # (station, neighbour, m)
+    rhs = np.einsum("jim,ik->jkm", weighted, powers[:, :4])
+    value = np.full(f.shape, np.nan, dtype=np.result_type(f, float))
+    slope = np.full(f.shape, np.nan, dtype=np.result_type(f, float))
     enough = (w > 0).sum(axis=1) >= 5
     if enough.any():
-        coef = np.linalg.solve(normal[enough], rhs[enough][:, :, None])[:, :, 0]
+        coef = np.linalg.solve(normal[enough], rhs[enough])  # (station, 4, m)
         value[enough] = coef[:, 0]
         slope[enough] = coef[:, 1] / half_width
-    return value, slope
+    return (value[:, 0], slope[:, 0]) if column else (value, slope)

@@ -95,13 +95,12 @@ class BedStreaming(Callback):
         rest = u - np.real(np.outer(np.exp(1j * spec.omega * t), first)
                            + np.outer(np.exp(2j * spec.omega * t), second))
         now = rest[-self.samples_per_period // 4:].mean(axis=0)
-        weight = valid.astype(float)
-        amp, slope = local_fit(self.x, np.where(valid, first, np.nan), weight, self.half_width,
-                               spec.period_length)
-        now, _ = local_fit(self.x, np.where(valid, now, np.nan), weight, self.half_width,
-                           spec.period_length)
-        mean, _ = local_fit(self.x, np.where(valid, u.mean(axis=0), np.nan), weight,
-                            self.half_width, spec.period_length)
+        # U, the mean now and the window's mean, smoothed by one fit over the valid stations
+        fields = np.where(valid[:, None], np.column_stack([first, now, u.mean(axis=0)]), np.nan)
+        value, slope = local_fit(self.x, fields, valid.astype(float), self.half_width,
+                                 spec.period_length)
+        amp, now, mean = value[:, 0], value[:, 1].real, value[:, 2].real
+        slope = slope[:, 0]
         target = edge_streaming(amp, slope, spec.omega)
         ok = np.isfinite(target) & np.isfinite(now) & (self.band_top > -np.inf)
         tau = spec.relaxation * 2.0 * math.pi / spec.omega
