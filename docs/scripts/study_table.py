@@ -1,0 +1,66 @@
+"""The breakwater study's table from a sweep folder (docs/verification/slopes.md): for each run,
+the time-mean speed of the mean flow over the last 1.2 m before the toe, mid-flume (x 1-6 m) and
+over the face's first 0.6 m, the same in the lowest row of cells, the toe's main cell and the
+secondary-cell verdict with their t against the family-wise threshold. Usage:
+    .venv/bin/python docs/scripts/study_table.py runs/study_bed_dx0.02
+"""
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+import xarray as xr
+
+
+def region_speed(ds, x0, x1, bed_only=False):
+    """Mean of |mean velocity| over the wet cells with x0 <= x < x1 (mm/s); bed_only: the
+    lowest wet cell of each column."""
+    x = ds.x.values
+    speed = ds.speed.values
+    wet = ds["count"].values > 0
+    cols = [i for i in range(x.size) if x0 <= x[i] < x1]
+    values = []
+    for i in cols:
+        rows = np.flatnonzero(wet[i] & np.isfinite(speed[i]))
+        if rows.size == 0:
+            continue
+        values.extend(speed[i, rows[:1]] if bed_only else speed[i, rows])
+    return 1e3 * float(np.mean(values)) if values else float("nan")
+
+
+def summarise(run: Path) -> dict:
+    rep = json.loads((run / "streaming.json").read_text())
+    ds = xr.open_dataset(run / "streaming.nc")
+    toe = rep["toe_x"]
+    main = rep.get("toe_main_cell") or {}
+    second = rep.get("toe_secondary_cell") or {}
+    out = {"run": run.name, "t_crit": rep["significance"]["t_critical"],
+           "found": sum(1 for c in rep["cells"] if c.get("found")), "extrema": len(rep["cells"])}
+    for name, (x0, x1) in {"toe": (toe - 1.2, toe), "mid": (1.0, 6.0),
+                           "face": (toe, toe + 0.6)}.items():
+        out[f"speed_{name}"] = region_speed(ds, x0, x1)
+        out[f"bed_{name}"] = region_speed(ds, x0, x1, bed_only=True)
+    out["main"] = (f"{main.get('rotation')} {main.get('distance_from_toe', float('nan')):.2f} m, "
+                   f"z {main.get('z', float('nan')):.2f}, t {main.get('t', float('nan')):.1f}"
+                   if main else "-")
+    out["secondary"] = (f"{rep['secondary_at_toe']}"
+                        + (f" ({second.get('rotation')} {second.get('distance_from_toe'):.2f} m,"
+                           f" t {second.get('t'):.1f})" if second else ""))
+    return out
+
+
+def main(folder: str) -> None:
+    rows = [summarise(p) for p in sorted(Path(folder).iterdir())
+            if (p / "streaming.json").exists()]
+    print("| run | mean speed, last 1.2 m / mid-flume / face 0.6 m (mm/s) | lowest cells, the same "
+          "| extrema found (t_crit) | toe's main cell | secondary at the toe |")
+    print("|---|---|---|---|---|---|")
+    for r in rows:
+        print(f"| {r['run']} | {r['speed_toe']:.2f} / {r['speed_mid']:.2f} / {r['speed_face']:.2f} "
+              f"| {r['bed_toe']:.2f} / {r['bed_mid']:.2f} / {r['bed_face']:.2f} "
+              f"| {r['found']} of {r['extrema']} ({r['t_crit']:.2f}) | {r['main']} "
+              f"| {r['secondary']} |")
+
+
+if __name__ == "__main__":
+    main(sys.argv[1])
