@@ -251,3 +251,14 @@ def test_a_run_on_a_worker_writes_its_files_under_a_local_lock():
 
     with connect(None, 1, 1) as (client, _):
         assert client.submit(schedulers, pure=False).result() == ("distributed", "threaded")
+
+
+@pytest.mark.parametrize("sweep_file", sorted(Path(__file__).parent.parent.glob("sweeps/*.yaml")),
+                         ids=lambda p: p.name)
+def test_every_sweep_file_of_the_repository_plans(sweep_file, monkeypatch):
+    """Each study the docs point to resolves and validates run by run (its scenes built once) at
+    a coarse spacing, so a key renamed in the schema cannot leave a study that fails to start."""
+    from csph_cli.workflows.sweep_plan import plan_sweep
+    monkeypatch.chdir(sweep_file.parent.parent)  # case paths are relative to the repository
+    plan = plan_sweep(sweep_file, {"fluid.spacing": 0.05})
+    assert plan.runs

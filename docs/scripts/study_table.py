@@ -1,7 +1,8 @@
 """The breakwater study's table from a sweep folder (docs/verification/slopes.md): for each run,
 the time-mean speed of the mean flow over the last 1.2 m before the toe, mid-flume (x 1-6 m) and
 over the face's first 0.6 m, the same in the lowest row of cells, the toe's main cell and the
-secondary-cell verdict with their t against the family-wise threshold. Usage:
+secondary-cell verdict with their t against the family-wise threshold, and where the run has a
+bed layer, its band's mean against its target from x = 1 m to the toe. Usage:
     .venv/bin/python docs/scripts/study_table.py runs/study_bed_dx0.02
 """
 import json
@@ -28,6 +29,24 @@ def region_speed(ds, x0, x1, bed_only=False):
     return 1e3 * float(np.mean(values)) if values else float("nan")
 
 
+def band_against_target(run: Path, x0: float, x1: float) -> tuple[float, float]:
+    """bed_layer.csv over x0 <= x < x1: the band's mean fitted to its target (least squares
+    through 0) and the target's rms (mm/s); NaN without a bed layer."""
+    path = run / "bed_layer.csv"
+    if not path.exists():
+        return float("nan"), float("nan")
+    d = np.genfromtxt(path, delimiter=",", names=True)
+    ok = (np.isfinite(d["edge_streaming_m_s"]) & np.isfinite(d["band_mean_m_s"])
+          & (d["x_m"] >= x0) & (d["x_m"] < x1))
+    target, band = d["edge_streaming_m_s"][ok], d["band_mean_m_s"][ok]
+    if not ok.any():
+        return float("nan"), float("nan")
+    rms = float(np.sqrt(np.mean(target ** 2)))
+    # at rest the target is round-off and the fit says nothing
+    fit = float(np.sum(band * target) / np.sum(target ** 2)) if rms > 1e-4 else float("nan")
+    return fit, 1e3 * rms
+
+
 def summarise(run: Path) -> dict:
     rep = json.loads((run / "streaming.json").read_text())
     ds = xr.open_dataset(run / "streaming.nc")
@@ -40,6 +59,7 @@ def summarise(run: Path) -> dict:
                            "face": (toe, toe + 0.6)}.items():
         out[f"speed_{name}"] = region_speed(ds, x0, x1)
         out[f"bed_{name}"] = region_speed(ds, x0, x1, bed_only=True)
+    out["band_fit"], out["target_rms"] = band_against_target(run, 1.0, toe)
     out["main"] = (f"{main.get('rotation')} {main.get('distance_from_toe', float('nan')):.2f} m, "
                    f"z {main.get('z', float('nan')):.2f}, t {main.get('t', float('nan')):.1f}"
                    if main else "-")
@@ -53,11 +73,13 @@ def main(folder: str) -> None:
     rows = [summarise(p) for p in sorted(Path(folder).iterdir())
             if (p / "streaming.json").exists()]
     print("| run | mean speed, last 1.2 m / mid-flume / face 0.6 m (mm/s) | lowest cells, the same "
-          "| extrema found (t_crit) | toe's main cell | secondary at the toe |")
-    print("|---|---|---|---|---|---|")
+          "| bed layer: band / target, target rms (mm/s) | extrema found (t_crit) "
+          "| toe's main cell | secondary at the toe |")
+    print("|---|---|---|---|---|---|---|")
     for r in rows:
         print(f"| {r['run']} | {r['speed_toe']:.2f} / {r['speed_mid']:.2f} / {r['speed_face']:.2f} "
               f"| {r['bed_toe']:.2f} / {r['bed_mid']:.2f} / {r['bed_face']:.2f} "
+              f"| {r['band_fit']:.2f}, {r['target_rms']:.1f} "
               f"| {r['found']} of {r['extrema']} ({r['t_crit']:.2f}) | {r['main']} "
               f"| {r['secondary']} |")
 
