@@ -674,3 +674,21 @@ def test_the_bench_counts_the_pairs_a_gather_evaluates():
         assert out[1, a] == want
         assert out[0, a] >= want
     assert np.all(out[:, S[st.KIND] != st.FLUID] == 0)
+
+
+@pytest.mark.parametrize("sph", [{}, {"mdbc_velocity": "free_slip"},
+                                 {"mdbc_velocity": "no_slip"}])
+def test_preset_gather_is_the_general_gather_to_the_bit(sph):
+    """The preset's options compiled in as constants (rates_modern.fluid_pairs, wall_pairs) give
+    the same sums in the same order as the general loops: equal to the last bit."""
+    from csph_cli.model.rates_modern import compute_rates_modern_paths
+    _, m = tank(**sph)
+    jitter(m)
+    S, prm = m.S, m.prm
+    general = S.copy()
+    compute_rates_modern_paths(S, m.n, prm, m.cstart, True)
+    compute_rates_modern_paths(general, m.n, prm, m.cstart, False)
+    fluid = S[st.KIND] == st.FLUID
+    rows = [st.DRHO, st.AX, st.AZ, st.DT_BOUND, st.PADDLE_POWER, st.VX, st.VZ]
+    assert np.array_equal(S[rows], general[rows])
+    assert np.abs(S[st.AX, fluid]).max() > 0.1  # the jitter's velocities drive real forces

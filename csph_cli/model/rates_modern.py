@@ -18,7 +18,7 @@ from .diffusion import (
     hydrostatic_density_difference,
     molteni_diffusion,
 )
-from .jit import parallel, prange
+from .jit import kernel, parallel, prange, serial
 from .kernel import kernel_grad_factor, kernel_w
 from .params import (
     ALPHA,
@@ -100,11 +100,160 @@ from .turbulence import sps_pair
 from .viscosity import artificial_viscosity_pair, laminar_viscosity, momentum_pair
 
 
-@parallel
+@kernel
+def fluid_pairs(S, a, first, last, xa_image, pa, acc, consts, code, diffusion, laminar, sps,
+                eps, shifting):
+    """Eqs. (3)-(4) over one range of fluid neighbours b of the fluid particle a: the sums
+    drho ... divr carried on in the order of the range, the options as arguments (constants
+    at the preset's call site, so that the compiler drops the other options' branches). pa: a's
+    values, acc: the sums so far, consts: the run's constants (tuples: 31 arguments at most)."""
+    za, ua, wa, rho_a, c_a, pr2_a, gra_x, gra_z, txx_a, txz_a, tzz_a = pa
+    drho, ax, az, vx, vz, vsig, cgx, cgz, divr = acc
+    (h, inv_h, sigma, eta2, support2, delta_hc, rho_ref, g, b_tait, gamma, nu, alpha,
+     beta) = consts
+    for b in range(first, last):
+        dx = xa_image - S[X, b]
+        dz = za - S[Z, b]
+        r2 = dx * dx + dz * dz
+        if r2 >= support2 or b == a:
+            continue
+        r = math.sqrt(r2)
+        q = r * inv_h
+        grad_f = kernel_grad_factor(q, r, h, sigma, code)
+        m_b, rho_b, v_b = S[MASS, b], S[RHO, b], S[VOL, b]
+        du = ua - S[U, b]
+        dw = wa - S[W, b]
+        vdotr = du * dx + dw * dz
+        inv_r2e = 1.0 / (r2 + eta2)
+        drho += continuity_term(m_b, grad_f, du, dw, dx, dz)
+        if diffusion > 0:
+            factor = diffusion_factor(delta_hc, v_b, grad_f, r2, inv_r2e)
+            if diffusion == DIFFUSION_FOURTAKAS:
+                drho += fourtakas_diffusion(factor, rho_a, rho_b,
+                                            hydrostatic_density_difference(
+                                                rho_ref, g, b_tait, gamma, dz))
+            elif diffusion == DIFFUSION_ANTUONO:
+                gsum = (gra_x + S[GRX, b]) * dx + (gra_z + S[GRZ, b]) * dz
+                drho += antuono_diffusion(factor, rho_a, rho_b, gsum)
+            else:
+                drho += molteni_diffusion(factor, rho_a, rho_b)
+        if laminar:
+            s = momentum_pair(m_b, pr2_a, S[PR2, b], 0.0, grad_f)
+            sv = laminar_viscosity(m_b, nu, rho_a, rho_b, grad_f, r2, inv_r2e)
+            ax += s * dx + sv * du
+            az += s * dz + sv * dw
+            if sps:
+                tx, tz = sps_pair(m_b, txx_a, txz_a, tzz_a, S[TXX, b] / rho_b,
+                                  S[TXZ, b] / rho_b, S[TZZ, b] / rho_b, grad_f,
+                                  dx, dz)
+                ax += tx
+                az += tz
+        else:
+            pi_ab = artificial_viscosity_pair(vdotr, inv_r2e, h, rho_a, rho_b,
+                                              c_a, S[C, b], alpha, beta)
+            s = momentum_pair(m_b, pr2_a, S[PR2, b], pi_ab, grad_f)
+            ax += s * dx
+            az += s * dz
+        if eps > 0.0:
+            w_ab = kernel_w(q, sigma, code)
+            vx += xsph_term(m_b, 0.5 * (rho_a + rho_b), -du, w_ab)
+            vz += xsph_term(m_b, 0.5 * (rho_a + rho_b), -dw, w_ab)
+        if shifting:
+            cgx += v_b * grad_f * dx
+            cgz += v_b * grad_f * dz
+            divr -= v_b * grad_f * r2
+        vsig = max(vsig, abs(h * vdotr * inv_r2e))
+    return drho, ax, az, vx, vz, vsig, cgx, cgz, divr
+
+
+@kernel
+def wall_pairs(S, a, first, last, xa_image, pa, acc, consts, wall_consts, lj, mdbc, paddle_mdbc,
+               guard, laminar, mirrored, sps, shifting):
+    """Eqs. (3)-(4) over one range of boundary neighbours b of the fluid particle a, the wall's
+    model among them (Lennard-Jones, dynamic, mDBC with its contact guard) and the paddle's
+    power; as fluid_pairs, the sums carried on and the options as arguments."""
+    za, ua, wa, rho_a, c_a, pr2_a, gra_x, gra_z, txx_a, txz_a, tzz_a = pa
+    drho, ax, az, vsig, cgx, cgz, divr, power = acc
+    (h, inv_h, sigma, eta2, support2, delta_hc, rho_ref, g, b_tait, gamma, nu, alpha,
+     beta) = consts
+    code, r0, lj_d, n1, n2, guard_r0, guard2, c_ref, wall_visc = wall_consts
+    for b in range(first, last):
+        dx = xa_image - S[X, b]
+        dz = za - S[Z, b]
+        r2 = dx * dx + dz * dz
+        if r2 >= support2:
+            continue
+        kind_b = S[KIND, b]
+        if lj:
+            f = lennard_jones_factor(r2, r0, lj_d, n1, n2)
+            ax += f * dx
+            az += f * dz
+            if kind_b == PADDLE:
+                power += f * (dx * S[U, b] + dz * S[W, b])
+            continue
+        mdbc_b = mdbc or (paddle_mdbc and kind_b == PADDLE)
+        pr2_ab = pr2_a
+        if mdbc_b:
+            pr2_ab = pressure_term_against_mdbc(pr2_a, dx, dz, S[NX, b], S[NZ, b])
+        if guard and mdbc_b and r2 < guard2:
+            f = contact_guard_factor(r2, (ua - S[U, b]) * dx + (wa - S[W, b]) * dz,
+                                     guard_r0, lj_d, n1, n2, c_ref)
+            ax += f * dx
+            az += f * dz
+            if kind_b == PADDLE:
+                power += f * (dx * S[U, b] + dz * S[W, b])
+        r = math.sqrt(r2)
+        grad_f = kernel_grad_factor(r * inv_h, r, h, sigma, code)
+        m_b, rho_b, v_b = S[MASS, b], S[RHO, b], S[VOL, b]
+        du = ua - S[U, b]
+        dw = wa - S[W, b]
+        vdotr = du * dx + dw * dz
+        inv_r2e = 1.0 / (r2 + eta2)
+        drho += continuity_term(m_b, grad_f, du, dw, dx, dz)
+        if laminar:
+            s = momentum_pair(m_b, pr2_ab, S[PR2, b], 0.0, grad_f)
+            sv = laminar_viscosity(m_b, nu, rho_a, rho_b, grad_f, r2, inv_r2e)
+            if mirrored and mdbc_b:  # the wall's mirrored velocity (mdbc_density)
+                fx = s * dx + sv * (ua - S[UV, b])
+                fz = s * dz + sv * (wa - S[WV, b])
+            else:
+                fx = s * dx + sv * du
+                fz = s * dz + sv * dw
+            if sps:  # tau is zero at a boundary particle
+                tx, tz = sps_pair(m_b, txx_a, txz_a, tzz_a, 0.0, 0.0, 0.0, grad_f,
+                                  dx, dz)
+                fx += tx
+                fz += tz
+        else:
+            pi_ab = wall_visc * artificial_viscosity_pair(
+                vdotr, inv_r2e, h, rho_a, rho_b, c_a, S[C, b], alpha, beta)
+            s = momentum_pair(m_b, pr2_ab, S[PR2, b], pi_ab, grad_f)
+            fx = s * dx
+            fz = s * dz
+        ax += fx
+        az += fz
+        if kind_b == PADDLE:  # power of the paddle's force on a, per unit mass
+            power += fx * S[U, b] + fz * S[W, b]
+        if shifting:
+            cgx += v_b * grad_f * dx
+            cgz += v_b * grad_f * dz
+            divr -= v_b * grad_f * r2
+        vsig = max(vsig, abs(h * vdotr * inv_r2e))
+    return drho, ax, az, vsig, cgx, cgz, divr, power
+
+
+@serial
 def compute_rates_modern(S, n, prm, cstart):
     """Rates DRHO, AX, AZ, VX, VZ, the dt bound DT_BOUND and the paddle's power PADDLE_POWER of
     every fluid particle, the continuity rate of dynamic boundary particles, and with shifting the
     concentration gradient CGX, CGZ and divergence of position DIVR. A gather: no races."""
+    compute_rates_modern_paths(S, n, prm, cstart, True)
+
+
+@parallel
+def compute_rates_modern_paths(S, n, prm, cstart, specialise):
+    """compute_rates_modern; specialise=False runs the general loops even where the run's
+    options are the preset's (the test that both paths agree to the bit)."""
     h, sigma, code = prm[H], prm[SIGMA_K], int(prm[KERNEL])
     eta2, alpha, beta, eps = prm[R2_SOFTENING], prm[ALPHA], prm[BETA], prm[XSPH]
     lj_d, r0, n1, n2 = prm[LJ_D], prm[LJ_R0], prm[LJ_N1], prm[LJ_N2]
@@ -130,6 +279,14 @@ def compute_rates_modern(S, n, prm, cstart):
     segments = row_segments(prm)
     support2 = 4.0 * h * h
     inv_h = 1.0 / h  # q = r / h by a product: a division less per pair
+    # the preset's terms: Wendland, the laminar term alone, Fourtakas, no XSPH, no shifting,
+    # mDBC walls with the contact guard (the wall's velocity, mirrored or not, left to the run)
+    preset = specialise and (code == 1 and laminar and not sps and diffusion == DIFFUSION_FOURTAKAS
+                             and eps == 0.0 and not shifting and mdbc and not lj and guard)
+    consts = (h, inv_h, sigma, eta2, support2, delta_hc, rho_ref, g, b_tait, gamma, nu, alpha,
+              beta)
+    wall_consts = (code, r0, lj_d, n1, n2, guard_r0, guard2, c_ref, wall_visc)
+    preset_wall_consts = (1, r0, lj_d, n1, n2, guard_r0, guard2, c_ref, wall_visc)
     for a in prange(n):
         kind_a = S[KIND, a]
         if kind_a == RETIRED:
@@ -175,128 +332,37 @@ def compute_rates_modern(S, n, prm, cstart):
         txx_a = txz_a = tzz_a = 0.0
         if sps:  # tau_a / rho_a^2
             txx_a, txz_a, tzz_a = S[TXX, a] / rho_a, S[TXZ, a] / rho_a, S[TZZ, a] / rho_a
+        pa = (za, ua, wa, rho_a, c_a, pr2_a, gra_x, gra_z, txx_a, txz_a, tzz_a)
         for jz in range(iz - reach, iz + reach + 1):
             for seg in range(segments):
                 first, last, shift = row_segment(cstart, prm, ix, jz, reach, seg)
                 xa_image = xa + shift  # as this range sees it
                 if fluid_segment(seg, prm):
-                    # fluid neighbours: no test of a neighbour's kind (the cells hold them apart)
-                    for b in range(first, last):
-                        dx = xa_image - S[X, b]
-                        dz = za - S[Z, b]
-                        r2 = dx * dx + dz * dz
-                        if r2 >= support2 or b == a:
-                            continue
-                        r = math.sqrt(r2)
-                        q = r * inv_h
-                        grad_f = kernel_grad_factor(q, r, h, sigma, code)
-                        m_b, rho_b, v_b = S[MASS, b], S[RHO, b], S[VOL, b]
-                        du = ua - S[U, b]
-                        dw = wa - S[W, b]
-                        vdotr = du * dx + dw * dz
-                        inv_r2e = 1.0 / (r2 + eta2)
-                        drho += continuity_term(m_b, grad_f, du, dw, dx, dz)
-                        if diffusion > 0:
-                            factor = diffusion_factor(delta_hc, v_b, grad_f, r2, inv_r2e)
-                            if diffusion == DIFFUSION_FOURTAKAS:
-                                drho += fourtakas_diffusion(factor, rho_a, rho_b,
-                                                            hydrostatic_density_difference(
-                                                                rho_ref, g, b_tait, gamma, dz))
-                            elif diffusion == DIFFUSION_ANTUONO:
-                                gsum = (gra_x + S[GRX, b]) * dx + (gra_z + S[GRZ, b]) * dz
-                                drho += antuono_diffusion(factor, rho_a, rho_b, gsum)
-                            else:
-                                drho += molteni_diffusion(factor, rho_a, rho_b)
-                        if laminar:
-                            s = momentum_pair(m_b, pr2_a, S[PR2, b], 0.0, grad_f)
-                            sv = laminar_viscosity(m_b, nu, rho_a, rho_b, grad_f, r2, inv_r2e)
-                            ax += s * dx + sv * du
-                            az += s * dz + sv * dw
-                            if sps:
-                                tx, tz = sps_pair(m_b, txx_a, txz_a, tzz_a, S[TXX, b] / rho_b,
-                                                  S[TXZ, b] / rho_b, S[TZZ, b] / rho_b, grad_f,
-                                                  dx, dz)
-                                ax += tx
-                                az += tz
-                        else:
-                            pi_ab = artificial_viscosity_pair(vdotr, inv_r2e, h, rho_a, rho_b,
-                                                              c_a, S[C, b], alpha, beta)
-                            s = momentum_pair(m_b, pr2_a, S[PR2, b], pi_ab, grad_f)
-                            ax += s * dx
-                            az += s * dz
-                        if eps > 0.0:
-                            w_ab = kernel_w(q, sigma, code)
-                            vx += xsph_term(m_b, 0.5 * (rho_a + rho_b), -du, w_ab)
-                            vz += xsph_term(m_b, 0.5 * (rho_a + rho_b), -dw, w_ab)
-                        if shifting:
-                            cgx += v_b * grad_f * dx
-                            cgz += v_b * grad_f * dz
-                            divr -= v_b * grad_f * r2
-                        vsig = max(vsig, abs(h * vdotr * inv_r2e))
+                    # fluid neighbours: no test of a neighbour's kind (the cells hold them
+                    # apart); the preset's options as constants, so that its loop carries none
+                    # of the other options' branches
+                    if preset:
+                        drho, ax, az, vx, vz, vsig, cgx, cgz, divr = fluid_pairs(
+                            S, a, first, last, xa_image, pa,
+                            (drho, ax, az, vx, vz, vsig, cgx, cgz, divr),
+                            consts, 1, DIFFUSION_FOURTAKAS, True, False, 0.0, False)
+                    else:
+                        drho, ax, az, vx, vz, vsig, cgx, cgz, divr = fluid_pairs(
+                            S, a, first, last, xa_image, pa,
+                            (drho, ax, az, vx, vz, vsig, cgx, cgz, divr),
+                            consts, code, diffusion, laminar, sps, eps, shifting)
                     continue
                 # boundary neighbours: the wall's model, its guard, the paddle's power
-                for b in range(first, last):
-                    dx = xa_image - S[X, b]
-                    dz = za - S[Z, b]
-                    r2 = dx * dx + dz * dz
-                    if r2 >= support2:
-                        continue
-                    kind_b = S[KIND, b]
-                    if lj:
-                        f = lennard_jones_factor(r2, r0, lj_d, n1, n2)
-                        ax += f * dx
-                        az += f * dz
-                        if kind_b == PADDLE:
-                            power += f * (dx * S[U, b] + dz * S[W, b])
-                        continue
-                    mdbc_b = mdbc or (paddle_mdbc and kind_b == PADDLE)
-                    pr2_ab = pr2_a
-                    if mdbc_b:
-                        pr2_ab = pressure_term_against_mdbc(pr2_a, dx, dz, S[NX, b], S[NZ, b])
-                    if guard and mdbc_b and r2 < guard2:
-                        f = contact_guard_factor(r2, (ua - S[U, b]) * dx + (wa - S[W, b]) * dz,
-                                                 guard_r0, lj_d, n1, n2, c_ref)
-                        ax += f * dx
-                        az += f * dz
-                        if kind_b == PADDLE:
-                            power += f * (dx * S[U, b] + dz * S[W, b])
-                    r = math.sqrt(r2)
-                    grad_f = kernel_grad_factor(r * inv_h, r, h, sigma, code)
-                    m_b, rho_b, v_b = S[MASS, b], S[RHO, b], S[VOL, b]
-                    du = ua - S[U, b]
-                    dw = wa - S[W, b]
-                    vdotr = du * dx + dw * dz
-                    inv_r2e = 1.0 / (r2 + eta2)
-                    drho += continuity_term(m_b, grad_f, du, dw, dx, dz)
-                    if laminar:
-                        s = momentum_pair(m_b, pr2_ab, S[PR2, b], 0.0, grad_f)
-                        sv = laminar_viscosity(m_b, nu, rho_a, rho_b, grad_f, r2, inv_r2e)
-                        if mirrored and mdbc_b:  # the wall's mirrored velocity (mdbc_density)
-                            fx = s * dx + sv * (ua - S[UV, b])
-                            fz = s * dz + sv * (wa - S[WV, b])
-                        else:
-                            fx = s * dx + sv * du
-                            fz = s * dz + sv * dw
-                        if sps:  # tau is zero at a boundary particle
-                            tx, tz = sps_pair(m_b, txx_a, txz_a, tzz_a, 0.0, 0.0, 0.0, grad_f,
-                                              dx, dz)
-                            fx += tx
-                            fz += tz
-                    else:
-                        pi_ab = wall_visc * artificial_viscosity_pair(
-                            vdotr, inv_r2e, h, rho_a, rho_b, c_a, S[C, b], alpha, beta)
-                        s = momentum_pair(m_b, pr2_ab, S[PR2, b], pi_ab, grad_f)
-                        fx = s * dx
-                        fz = s * dz
-                    ax += fx
-                    az += fz
-                    if kind_b == PADDLE:  # power of the paddle's force on a, per unit mass
-                        power += fx * S[U, b] + fz * S[W, b]
-                    if shifting:
-                        cgx += v_b * grad_f * dx
-                        cgz += v_b * grad_f * dz
-                        divr -= v_b * grad_f * r2
-                    vsig = max(vsig, abs(h * vdotr * inv_r2e))
+                if preset:
+                    drho, ax, az, vsig, cgx, cgz, divr, power = wall_pairs(
+                        S, a, first, last, xa_image, pa,
+                        (drho, ax, az, vsig, cgx, cgz, divr, power), consts,
+                        preset_wall_consts, False, True, False, True, True, mirrored, False, False)
+                else:
+                    drho, ax, az, vsig, cgx, cgz, divr, power = wall_pairs(
+                        S, a, first, last, xa_image, pa,
+                        (drho, ax, az, vsig, cgx, cgz, divr, power), consts, wall_consts,
+                        lj, mdbc, paddle_mdbc, guard, laminar, mirrored, sps, shifting)
         ax += gx
         az += gz
         S[DRHO, a] = drho
