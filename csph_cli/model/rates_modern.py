@@ -97,7 +97,12 @@ from .terms import (
     xsph_term,
 )
 from .turbulence import sps_pair
-from .viscosity import artificial_viscosity_pair, laminar_viscosity, momentum_pair
+from .viscosity import (
+    artificial_viscosity_pair,
+    laminar_viscosity,
+    laminar_viscosity_reciprocal,
+    momentum_pair,
+)
 
 
 @kernel
@@ -124,7 +129,12 @@ def fluid_pairs(S, a, first, last, xa_image, pa, acc, consts, code, diffusion, l
         du = ua - S[U, b]
         dw = wa - S[W, b]
         vdotr = du * dx + dw * dz
-        inv_r2e = 1.0 / (r2 + eta2)
+        if laminar:  # one division for both reciprocals (the divider bounds a pair's time)
+            rho_sum = rho_a + rho_b
+            inv_both = 1.0 / ((r2 + eta2) * rho_sum)
+            inv_r2e = inv_both * rho_sum
+        else:
+            inv_r2e = 1.0 / (r2 + eta2)
         drho += continuity_term(m_b, grad_f, du, dw, dx, dz)
         if diffusion > 0:
             factor = diffusion_factor(delta_hc, v_b, grad_f, r2, inv_r2e)
@@ -139,7 +149,7 @@ def fluid_pairs(S, a, first, last, xa_image, pa, acc, consts, code, diffusion, l
                 drho += molteni_diffusion(factor, rho_a, rho_b)
         if laminar:
             s = momentum_pair(m_b, pr2_a, S[PR2, b], 0.0, grad_f)
-            sv = laminar_viscosity(m_b, nu, rho_a, rho_b, grad_f, r2, inv_r2e)
+            sv = laminar_viscosity_reciprocal(m_b, nu, grad_f, r2, inv_both)
             ax += s * dx + sv * du
             az += s * dz + sv * dw
             if sps:

@@ -14,6 +14,13 @@ def laminar_viscosity(m_b, nu, rho_a, rho_b, grad_f, r2, inv_r2e):
 
 
 @kernel
+def laminar_viscosity_reciprocal(m_b, nu, grad_f, r2, inv_both):
+    """laminar_viscosity with inv_both = 1 / ((r^2 + eta^2)(rho_a + rho_b)) given: the same s to
+    round-off, with the pair's two divisions made one."""
+    return m_b * 4.0 * nu * grad_f * r2 * inv_both
+
+
+@kernel
 def artificial_viscosity_pair(vdotr, inv_r2e, h, rho_a, rho_b, c_a, c_b, alpha, beta):
     """Eqs. (5)-(7) with 1 / (r^2 + eta^2) given: Pi_ab = (-alpha c_ab phi + beta phi^2) /
     rho_ab, phi = h u_ab . r_ab / (r^2 + eta^2), zero for separating pairs (terms.
