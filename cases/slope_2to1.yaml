@@ -5,8 +5,10 @@
 # beyond the paper: the flap absorbs what the face sends back, so the flume becomes periodic,
 # and the streaming is averaged over 10 periods of that steady state, from 9 T = 21.69 s (the
 # 4.82 s ramp, a round trip of the 8 m at c_g 1.545 m/s, one more period for the absorber),
-# with error bars; the run prints the findings at its end. dx 0.02 (H = 3 dx), which gives the
-# study's verdict of dx 0.015 at 0.4x its cost (docs/verification/slopes.md): about 15 minutes on two cores.
+# with error bars; the run prints the findings at its end. The bed's Stokes layer, far below the
+# spacing, stands in by its streaming (sph.bed_layer over a free-slip bed, docs/theory/bed-layer.md):
+# without it the scheme drives little of the bed's streaming. dx 0.02 (H = 3 dx): about 20 minutes
+# on one thread, 15 on two.
 # The paper's own case, its scheme exactly: cases/paper/slope_2to1.yaml.
 name: slope_2to1
 fluid:
@@ -28,6 +30,9 @@ geometry:
     toe_x: 8.0
     slope: "2:1"
     crest_z: 0.6
+sph:
+  mdbc_velocity: free_slip
+  bed_layer: {type: longuet_higgins}
 time:
   end: 45.79
 output:
