@@ -15,7 +15,7 @@ import xarray as xr
 
 def region_speed(ds, x0, x1, bed_only=False):
     """Mean of |mean velocity| over the wet cells with x0 <= x < x1 (mm/s); bed_only: the
-    lowest wet cell of each column."""
+    lowest wet cell of each column (a cell wet in every period: above the band at dx 0.02)."""
     x = ds.x.values
     speed = ds.speed.values
     wet = ds["count"].values > 0
@@ -72,8 +72,9 @@ def summarise(run: Path) -> dict:
 def main(folder: str) -> None:
     rows = [summarise(p) for p in sorted(Path(folder).iterdir())
             if (p / "streaming.json").exists()]
-    print("| run | mean speed, last 1.2 m / mid-flume / face 0.6 m (mm/s) | lowest cells, the same "
-          "| bed layer: band / target, target rms (mm/s) | extrema found (t_crit) "
+    print("| run | mean speed, last 1.2 m / mid-flume / face 0.6 m (mm/s) "
+          "| lowest wet cells, the same | bed layer at the end: band / target, target rms (mm/s) "
+          "| extrema found (t_crit) "
           "| toe's main cell | secondary at the toe |")
     print("|---|---|---|---|---|---|---|")
     for r in rows:
