@@ -177,8 +177,8 @@ def fluid_pairs(S, a, first, last, xa_image, pa, acc, consts, code, diffusion, l
 
 
 @kernel
-def wall_pairs(S, a, first, last, xa_image, pa, acc, consts, wall_consts, lj, mdbc, paddle_mdbc,
-               guard, laminar, mirrored, sps, shifting):
+def wall_pairs(S, a, first, last, xa_image, pa, acc, consts, wall_consts, code, lj, mdbc,
+               paddle_mdbc, guard, laminar, mirrored, sps, shifting):
     """Eqs. (3)-(4) over one range of boundary neighbours b of the fluid particle a, the wall's
     model among them (Lennard-Jones, dynamic, mDBC with its contact guard) and the paddle's
     power; as fluid_pairs, the sums carried on and the options as arguments."""
@@ -186,7 +186,7 @@ def wall_pairs(S, a, first, last, xa_image, pa, acc, consts, wall_consts, lj, md
     drho, ax, az, vsig, cgx, cgz, divr, power = acc
     (h, inv_h, sigma, eta2, support2, delta_hc, rho_ref, g, b_tait, gamma, nu, alpha,
      beta) = consts
-    code, r0, lj_d, n1, n2, guard_r0, guard2, c_ref, wall_visc = wall_consts
+    r0, lj_d, n1, n2, guard_r0, guard2, c_ref, wall_visc = wall_consts
     for b in range(first, last):
         dx = xa_image - S[X, b]
         dz = za - S[Z, b]
@@ -295,8 +295,7 @@ def compute_rates_modern_paths(S, n, prm, cstart, specialise):
                              and eps == 0.0 and not shifting and mdbc and not lj and guard)
     consts = (h, inv_h, sigma, eta2, support2, delta_hc, rho_ref, g, b_tait, gamma, nu, alpha,
               beta)
-    wall_consts = (code, r0, lj_d, n1, n2, guard_r0, guard2, c_ref, wall_visc)
-    preset_wall_consts = (1, r0, lj_d, n1, n2, guard_r0, guard2, c_ref, wall_visc)
+    wall_consts = (r0, lj_d, n1, n2, guard_r0, guard2, c_ref, wall_visc)
     for a in prange(n):
         kind_a = S[KIND, a]
         if kind_a == RETIRED:
@@ -366,13 +365,13 @@ def compute_rates_modern_paths(S, n, prm, cstart, specialise):
                 if preset:
                     drho, ax, az, vsig, cgx, cgz, divr, power = wall_pairs(
                         S, a, first, last, xa_image, pa,
-                        (drho, ax, az, vsig, cgx, cgz, divr, power), consts,
-                        preset_wall_consts, False, True, False, True, True, mirrored, False, False)
+                        (drho, ax, az, vsig, cgx, cgz, divr, power), consts, wall_consts,
+                        1, False, True, False, True, True, mirrored, False, False)
                 else:
                     drho, ax, az, vsig, cgx, cgz, divr, power = wall_pairs(
                         S, a, first, last, xa_image, pa,
                         (drho, ax, az, vsig, cgx, cgz, divr, power), consts, wall_consts,
-                        lj, mdbc, paddle_mdbc, guard, laminar, mirrored, sps, shifting)
+                        code, lj, mdbc, paddle_mdbc, guard, laminar, mirrored, sps, shifting)
         ax += gx
         az += gz
         S[DRHO, a] = drho
