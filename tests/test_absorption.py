@@ -87,12 +87,11 @@ def test_with_absorption_the_standing_wave_settles_without_it_it_beats(flume_run
     assert beating > 3 * settled
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "the absorbing paddle drifts 10.8 % of its stroke (-7.5 mm of 69.7) since the mDBC "
-    "changes of 9fe7dd7-426ab4f, above this 10 % goal; variants of those changes measured "
-    "-6.3 to -7.5 mm (docs/notes/2026-12-21-walls.md): open, in the walls issue's note"))
 def test_the_absorbing_paddle_does_not_drift(flume_runs):
-    """The correction's mean over the last periods stays a small fraction of the stroke."""
+    """The correction's mean over the last periods stays a small fraction of the stroke.
+    The still level in front of this paddle creeps up by about 0.4 mm/s while the mDBC walls
+    settle; through a single slow-mean stage that held the paddle 7.2 mm (10 % of its stroke)
+    off its mean position, with the second stage (and the lead turned back) 0.56 mm."""
     info = flume_runs["active"].summary["absorption"]
     assert abs(info["correction_mean_last_10_periods"]) < 0.1 * info["stroke"]
 

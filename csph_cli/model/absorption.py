@@ -14,14 +14,18 @@ Each step:
           (tau = offset / (omega / k), the phase lag of the distance; U_c(t - tau) from the
           band-pass's quadrature, exact at omega)
   D       eta_M - eta_own: what came back, doubled by the paddle (times cos k x_p at the gauge)
-  D - m   less its slow mean m (time constant ABS_TAU, started at the first value): a gauge's
-          bias at rest or a set-up never offsets the paddle
+  D - m   less its slow mean m (time constant ABS_TAU, started at the first value), and that
+          less its own slow mean (the same constant): a gauge's bias at rest, a set-up, or a
+          level that creeps at a steady rate (the still water settling) never offsets the
+          paddle; the two stages lead the phase at omega by 2 atan(1 / (omega ABS_TAU)), 1.8
+          degrees at ten periods, which the correction turns back
   y       that through a band-pass of quality Q centred on omega: unit gain and zero phase at
           the design frequency, so it adds no lag there, and no mean; it removes noise and
           harmonics away from omega
   U_c     -G y / (2 cos k x_p), and X_c = its integral, both read from the band-pass's two
-          states (X_c = scale bw x1, U_c = scale bw x2): there is no integration constant, so
-          the paddle cannot drift (the trouble DualSPHysics users report); |X_c| <= ABS_LIMIT.
+          states (X_c = scale bw x1, U_c = scale bw x2, turned back by the slow means' lead
+          and divided by their gain at omega): there is no integration constant, so the
+          paddle cannot drift (the trouble DualSPHysics users report); |X_c| <= ABS_LIMIT.
 
 Limits: linear theory, one frequency (the design one: harmonics and other frequencies are
 absorbed with the wrong gain and phase, or, far from omega, not at all); the paddle's
@@ -40,6 +44,7 @@ from .paddle_state import (
     CORRECTION_X,
     RETURN_MEAN,
     RETURN_MEAN_STARTED,
+    RETURN_TREND,
 )
 from .params import (
     ABS_COS,
@@ -81,6 +86,48 @@ def surface_before_paddle(S, prm, pst, cstart, t):
 
 
 @serial
+def filter_constants(prm):
+    """(bw, scale, lead) of the correction: the band-pass's width omega/Q, the factor from its
+    states to the paddle's correction, and the slow means' phase lead at omega, which the
+    correction turns back (their gain there, 1 / (1 + 1/(omega tau)^2), is divided out in
+    scale), so that at omega the absorber is exact."""
+    omega = prm[PAD_OMEGA]
+    wt = omega * prm[ABS_TAU]
+    scale = -(1.0 + 1.0 / (wt * wt)) * prm[ABS_GAIN] / (2.0 * prm[ABS_COS])
+    return omega / prm[ABS_Q], scale, 2.0 * math.atan(1.0 / wt)
+
+
+@serial
+def filter_return(prm, pst, came_back, dt):
+    """What came back (D) through the two slow-mean stages and the band-pass, one step of
+    length dt: the correction's excursion and velocity (X_c, U_c), before the limit."""
+    omega = prm[PAD_OMEGA]
+    bw, scale, lead = filter_constants(prm)
+    # the slow mean of D (the gauge's bias at rest, a set-up) is taken out before the filter,
+    # starting from the first value, so that a constant bias never offsets the paddle
+    if pst[RETURN_MEAN_STARTED] == 0.0:
+        pst[RETURN_MEAN], pst[RETURN_MEAN_STARTED] = came_back, 1.0
+    pst[RETURN_MEAN] += dt / prm[ABS_TAU] * (came_back - pst[RETURN_MEAN])
+    came_back -= pst[RETURN_MEAN]
+    # a second stage takes out what the first leaves of a steady creep (tau times its rate):
+    # the band-pass passes a slow input to X_c at the gain bw / omega^2, so a level that creeps
+    # would hold the paddle off its mean position for as long as it creeps
+    pst[RETURN_TREND] += dt / prm[ABS_TAU] * (came_back - pst[RETURN_TREND])
+    came_back -= pst[RETURN_TREND]
+    # band-pass y = (omega/Q) x2 with x1' = x2, x2' = D - omega^2 x1 - (omega/Q) x2
+    # (semi-implicit Euler; omega dt is of order 1e-3)
+    x2_rate = came_back - omega * omega * pst[BANDPASS_X1] - bw * pst[BANDPASS_X2]
+    x2 = pst[BANDPASS_X2] + dt * x2_rate
+    pst[BANDPASS_X1] += dt * x2
+    pst[BANDPASS_X2] = x2
+    # X_c = scale bw (x1 cos lead - x2 sin lead / omega), the band-pass's sinusoid delayed by
+    # lead, and U_c its exact derivative: no integration constant to drift
+    c, s_w = math.cos(lead), math.sin(lead) / omega
+    return (scale * bw * (c * pst[BANDPASS_X1] - s_w * x2),
+            scale * bw * (c * x2 - s_w * x2_rate))
+
+
+@serial
 def absorb_step(S, prm, pst, cstart, t, dt):
     """One step of the absorber at time t (the end of a step of length dt): measure, filter and
     set the correction's excursion and velocity in the paddle state pst (module docstring)."""
@@ -89,28 +136,15 @@ def absorb_step(S, prm, pst, cstart, t, dt):
         eta_m = 0.0
     omega, gain, delay = prm[PAD_OMEGA], prm[ABS_GAIN], prm[ABS_DELAY]
     u_target = paddle_excursion(t - delay, prm[PAD_AMP], omega, prm[PAD_RAMP])[1]
-    # the correction's own wave left the paddle tau ago: a sinusoid at omega, turned back by
-    # omega tau through its quadrature (u' / omega = -(omega/Q) omega x1 scale)
-    bw = omega / prm[ABS_Q]
-    scale = -gain / (2.0 * prm[ABS_COS])
+    # the correction's own wave left the paddle tau ago, and the correction is the band-pass's
+    # sinusoid turned back by the slow means' lead: the band-pass's velocity turned back by
+    # omega tau + lead through its quadrature (u' / omega = -omega x1 scale bw)
+    bw, scale, lead = filter_constants(prm)
     u_c = scale * bw * pst[BANDPASS_X2]
     u_quad = -scale * bw * omega * pst[BANDPASS_X1]
-    u_own = u_c * math.cos(omega * delay) - u_quad * math.sin(omega * delay)
-    came_back = eta_m - (u_target + u_own) / gain
-    # the slow mean of D (the gauge's bias at rest, a set-up) is taken out before the filter,
-    # starting from the first value, so that a constant bias never offsets the paddle
-    if pst[RETURN_MEAN_STARTED] == 0.0:
-        pst[RETURN_MEAN], pst[RETURN_MEAN_STARTED] = came_back, 1.0
-    pst[RETURN_MEAN] += dt / prm[ABS_TAU] * (came_back - pst[RETURN_MEAN])
-    came_back -= pst[RETURN_MEAN]
-    # band-pass y = (omega/Q) x2 with x1' = x2, x2' = D - omega^2 x1 - (omega/Q) x2
-    # (semi-implicit Euler; omega dt is of order 1e-3); the correction is X_c = scale bw x1,
-    # U_c = scale bw x2 = X_c': one state, no integration constant to drift
-    x2 = pst[BANDPASS_X2] + dt * (came_back - omega * omega * pst[BANDPASS_X1]
-                                  - bw * pst[BANDPASS_X2])
-    pst[BANDPASS_X1] += dt * x2
-    pst[BANDPASS_X2] = x2
-    cx, cu = scale * bw * pst[BANDPASS_X1], scale * bw * x2
+    turn = omega * delay + lead
+    u_own = u_c * math.cos(turn) - u_quad * math.sin(turn)
+    cx, cu = filter_return(prm, pst, eta_m - (u_target + u_own) / gain, dt)
     limit = prm[ABS_LIMIT]
     if cx > limit:
         cx, cu = limit, 0.0

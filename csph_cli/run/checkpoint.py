@@ -28,7 +28,7 @@ class Checkpoint(Callback):
 
 # the layout of the meta record and of the state's rows (model/state.py); a checkpoint of
 # another is refused
-CHECKPOINT_VERSION = 4
+CHECKPOINT_VERSION = 5
 
 
 def save_checkpoint(path, model: Model, callbacks: list) -> None:
