@@ -341,3 +341,16 @@ def test_a_level_surface_s_wet_fraction_beside_a_face():
     assert surface_share(*n, 0.0, h, sigma) == pytest.approx(beta / math.pi, abs=2e-3)
     shares = [surface_share(*n, o * h, h, sigma) for o in (0.0, 0.25, 0.5, 1.0)]
     assert all(a < b < 0.5 for a, b in zip(shares, shares[1:], strict=False))
+
+
+def test_a_paddles_mean_power_is_fitted_beside_its_harmonics():
+    """`csph validate loads` reads the paddle's mean power beside the rest force times its
+    velocity (23 W/m at the wave's frequency against a mean of 0.76 in its linear flap flume):
+    exact over any window, where a plain mean over 1.98 periods is several per cent off."""
+    from csph_cli.workflows.validate.loads import mean_beside_harmonics
+
+    omega = 2 * np.pi / 2.41
+    t = np.arange(7.23, 7.23 + 1.98 * 2.41, 0.01)
+    power = 0.76 + 23.4 * np.sin(omega * t + 0.3) + 0.7 * np.cos(2 * omega * t - 1.0)
+    assert mean_beside_harmonics(t, power, omega) == pytest.approx(0.76, rel=1e-9)
+    assert abs(np.mean(power) / 0.76 - 1) > 0.05

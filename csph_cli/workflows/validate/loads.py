@@ -10,10 +10,13 @@ the same tank with a 2:1 face standing in its right half. Measured after the wat
   (force gauges, goal within 0.5 %);
 - the pressure on a side wall (wall_pressure gauges) and in the water above the bed at 0.5, 1,
   2 and 3 h (point pressure gauges) against rho g (d - z) (goal within 0.5 %).
-And two wave flumes, a flap and a piston making the breakwater study's wave (T 2.41 s, H 0.06 m,
-d 0.3 m) into a damping zone: the paddle's force at the wave's frequency against linear
-wavemaker theory, and its mean power against the energy flux E c_g of the wave asked for (goal
-within 5 %).
+And two wave flumes, a flap and a piston making the breakwater study's period in its depth
+(T 2.41 s, d 0.3 m) at a height linear theory holds for (H 0.02 m: H/d 0.067, Ursell number
+12, against the study's H 0.06 m, Ursell 37, whose first harmonic the flap makes 4.6 % high)
+into a damping zone: the wave made (its incident height split from a row of surface gauges
+1-3 m from the paddle), the paddle's force at the wave's frequency against linear wavemaker
+theory, and its mean power against the energy flux E c_g of the wave asked for and of the net
+wave measured (goal within 5 %).
 """
 
 import math
@@ -40,7 +43,9 @@ CELL = 0.05  # m: the mean-flow grid
 NEAR_WALL = 1.0  # m: the region "within 1 m of every wall and face"
 GOALS = {"mean_speed": 0.5e-3, "level_dx": 0.1, "load": 0.005, "pressure": 0.005}
 SCENES = ("tank", "slope", "flap", "piston")
-PADDLE_WAVE = {k: ref.STUDY[k] for k in ("period", "height", "depth")}  # the study's wave
+# the study's period and depth; a height within linear wavemaker theory's reach
+PADDLE_WAVE = {"period": ref.STUDY["period"], "depth": ref.STUDY["depth"], "height": 0.02}
+PADDLE_ROW = [round(1.0 + 0.2 * i, 2) for i in range(11)]  # m: the surface row, about L/2
 FLUME_LENGTH, DAMPING_FROM = 10.0, 7.0  # m: the flume, and where its damping zone starts
 PADDLE_END = 12.0  # s: before what the zone sends back reaches the paddle
 GOALS["paddle"] = 0.05
@@ -108,15 +113,30 @@ def paddle_case(kind: str, dx: float, sph: dict, out: Path) -> dict:
                                        "ramp": 2 * w["period"]},
                          "damping_zone": {"x": [DAMPING_FROM, FLUME_LENGTH]}},
             "time": {"end": PADDLE_END}, "sph": dict(sph), "output": {"dir": str(out)},
-            "gauges": {"every": 0.01, "points": [{"name": "pad", "kind": "force",
-                                                  "part": "paddle"}]}}
+            "gauges": {"every": 0.01, "points": [
+                {"name": "pad", "kind": "force", "part": "paddle"},
+                *({"name": f"e{i}", "kind": "surface", "x": x} for i, x in enumerate(PADDLE_ROW))]}}
+
+
+def mean_beside_harmonics(t, y, omega: float, harmonics: int = 3) -> float:
+    """The mean of y(t) fitted together with its first harmonics of omega (least squares):
+    a paddle's power carries the rest force times its velocity, tens of times the mean (23 W/m
+    beside 0.76 in the linear flap flume), which a window's mean leaves in unless the window is
+    whole periods to the sample, and this fit does not."""
+    cols = [np.ones_like(t)]
+    for n in range(1, harmonics + 1):
+        cols += [np.cos(n * omega * t), np.sin(n * omega * t)]
+    coef, *_ = np.linalg.lstsq(np.column_stack(cols), y, rcond=None)
+    return float(coef[0])
 
 
 def measure_paddle(kind: str, dx: float, sph: dict, out: Path, echo) -> dict:
-    """The paddle's force at the wave's frequency and its mean power, from a ramp and a period
-    after it to the end, against linear wavemaker theory and the energy flux of the wave."""
+    """The wave made, the paddle's force at the wave's frequency and its mean power, from a
+    ramp and a period after it to the end, against linear wavemaker theory and the energy flux
+    of the wave asked for and of the net wave measured (incident less reflected)."""
     from ...analysis import standing as st
     from ...analysis import theory
+    from ...analysis.wave_separation import split_row
 
     case = case_from_dict(paddle_case(kind, dx, sph, out), source="validate:loads")
     run = run_case(case, progress=sys.stderr.isatty())
@@ -124,27 +144,37 @@ def measure_paddle(kind: str, dx: float, sph: dict, out: Path, echo) -> dict:
         g = ds.load()
     w = PADDLE_WAVE
     t = g["time"].values
-    win = t >= 3 * w["period"]
+    t_from = 3 * w["period"]
+    win = t >= t_from
     omega = 2 * math.pi / w["period"]
+    k = theory.wavenumber(w["period"], w["depth"], case.gravity)
     _, amp, _ = st.harmonic_fit(t[win], g["pad_fx"].values[win], omega)
     stroke = theory.stroke_for_height(kind, w["height"], w["period"], w["depth"])
     force = theory.wavemaker_force_amplitude(kind, stroke, w["period"], w["depth"],
                                              rho=case.fluid.density, g=case.gravity)
-    # whole periods of the power, so its mean is the period's
-    n_per = math.floor((t[-1] - t[win][0]) / w["period"])
-    pw = t[win][0] + n_per * w["period"]
-    power = float(np.mean(g["pad_power"].values[win & (t <= pw)]))
-    flux = (case.fluid.density * case.gravity * w["height"] ** 2 / 8
+    eta = np.column_stack([g[f"e{i}"].values for i in range(len(PADDLE_ROW))])
+    a_i, a_r, misfit = split_row(t, eta, np.asarray(PADDLE_ROW), omega, k, t_from, t[-1])
+    power = mean_beside_harmonics(t[win], g["pad_power"].values[win], omega)
+    e_cg = (case.fluid.density * case.gravity / 8
             * theory.group_velocity(w["period"], w["depth"], case.gravity))
+    flux, net = e_cg * w["height"] ** 2, e_cg * 4 * (abs(a_i) ** 2 - abs(a_r) ** 2)
     s = run.summary
+    made = 2 * abs(a_i)
     result = {"scene": kind, "spacing": dx, "n_fluid": s["n_fluid"], "steps": s["steps"],
               "wall_time_s": s["wall_time_s"], "status": s["status"],
-              "paddle": {"force amplitude": {"value": float(amp[0]), "reference": force,
+              "wave": {"incident height": made, "reflected height": 2 * abs(a_r),
+                       "split misfit": misfit},
+              "paddle": {"incident height": {"value": made, "reference": w["height"],
+                                             "error": made / w["height"] - 1.0},
+                         "force amplitude": {"value": float(amp[0]), "reference": force,
                                              "error": float(amp[0]) / force - 1.0},
                          "mean power": {"value": power, "reference": flux,
-                                        "error": power / flux - 1.0}}}
-    echo(f"{kind} dx {dx:g}: force amplitude {amp[0]:.2f} N/m (linear wavemaker theory "
-         f"{force:.2f}), mean power {power:.3f} W/m (E c_g {flux:.3f})")
+                                        "error": power / flux - 1.0},
+                         "mean power / the net wave's flux": {
+                             "value": power, "reference": net, "error": power / net - 1.0}}}
+    echo(f"{kind} dx {dx:g}: incident height {made:.4f} m (asked {w['height']:g}), force "
+         f"amplitude {amp[0]:.2f} N/m (linear wavemaker theory {force:.2f}), mean power "
+         f"{power:.3f} W/m (E c_g {flux:.3f}; of the net wave measured {net:.3f})")
     return result
 
 
