@@ -16,7 +16,7 @@ Each step:
   D       eta_M - eta_own: what came back, doubled by the paddle (times cos k x_p at the gauge)
   D - m   less its slow mean m (time constant ABS_TAU, started at the first value), and that
           less its own slow mean (the same constant): a gauge's bias at rest, a set-up, or a
-          level that creeps at a steady rate (the still water settling) never offsets the
+          level read that creeps at a steady rate (docs/verification/loads.md) never offsets the
           paddle; the two stages lead the phase at omega by 2 atan(1 / (omega ABS_TAU)), 1.8
           degrees at ten periods, which the correction turns back
   y       that through a band-pass of quality Q centred on omega: unit gain and zero phase at
