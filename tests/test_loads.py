@@ -345,7 +345,7 @@ def test_a_level_surface_s_wet_fraction_beside_a_face():
 
 def test_a_paddles_mean_power_is_fitted_beside_its_harmonics():
     """`csph validate loads` reads the paddle's mean power beside the rest force times its
-    velocity (23 W/m at the wave's frequency against a mean of 0.76 in its linear flap flume):
+    velocity (23 W/m at the wave's frequency against a mean of 0.76 in its linear piston flume):
     exact over any window, where a plain mean over 1.98 periods is several per cent off."""
     from csph_cli.workflows.validate.loads import mean_beside_harmonics
 

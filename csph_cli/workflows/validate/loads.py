@@ -121,7 +121,7 @@ def paddle_case(kind: str, dx: float, sph: dict, out: Path) -> dict:
 def mean_beside_harmonics(t, y, omega: float, harmonics: int = 3) -> float:
     """The mean of y(t) fitted together with its first harmonics of omega (least squares):
     a paddle's power carries the rest force times its velocity, tens of times the mean (23 W/m
-    beside 0.76 in the linear flap flume), which a window's mean leaves in unless the window is
+    beside 0.76 in the linear piston flume), which a window's mean leaves in unless the window is
     whole periods to the sample, and this fit does not."""
     cols = [np.ones_like(t)]
     for n in range(1, harmonics + 1):
