@@ -347,10 +347,10 @@ def test_a_paddles_mean_power_is_fitted_beside_its_harmonics():
     """`csph validate loads` reads the paddle's mean power beside the rest force times its
     velocity (23 W/m at the wave's frequency against a mean of 0.76 in its linear piston flume):
     exact over any window, where a plain mean over 1.98 periods is several per cent off."""
-    from csph_cli.workflows.validate.loads import mean_beside_harmonics
+    from csph_cli.analysis.standing import harmonics_fit
 
     omega = 2 * np.pi / 2.41
     t = np.arange(7.23, 7.23 + 1.98 * 2.41, 0.01)
     power = 0.76 + 23.4 * np.sin(omega * t + 0.3) + 0.7 * np.cos(2 * omega * t - 1.0)
-    assert mean_beside_harmonics(t, power, omega) == pytest.approx(0.76, rel=1e-9)
+    assert harmonics_fit(t, power, omega, 3)[0][0] == pytest.approx(0.76, rel=1e-9)
     assert abs(np.mean(power) / 0.76 - 1) > 0.05

@@ -118,18 +118,6 @@ def paddle_case(kind: str, dx: float, sph: dict, out: Path) -> dict:
                 *({"name": f"e{i}", "kind": "surface", "x": x} for i, x in enumerate(PADDLE_ROW))]}}
 
 
-def mean_beside_harmonics(t, y, omega: float, harmonics: int = 3) -> float:
-    """The mean of y(t) fitted together with its first harmonics of omega (least squares):
-    a paddle's power carries the rest force times its velocity, tens of times the mean (23 W/m
-    beside 0.76 in the linear piston flume), which a window's mean leaves in unless the window is
-    whole periods to the sample, and this fit does not."""
-    cols = [np.ones_like(t)]
-    for n in range(1, harmonics + 1):
-        cols += [np.cos(n * omega * t), np.sin(n * omega * t)]
-    coef, *_ = np.linalg.lstsq(np.column_stack(cols), y, rcond=None)
-    return float(coef[0])
-
-
 def measure_paddle(kind: str, dx: float, sph: dict, out: Path, echo) -> dict:
     """The wave made, the paddle's force at the wave's frequency and its mean power, from a
     ramp and a period after it to the end, against linear wavemaker theory and the energy flux
@@ -154,7 +142,10 @@ def measure_paddle(kind: str, dx: float, sph: dict, out: Path, echo) -> dict:
                                              rho=case.fluid.density, g=case.gravity)
     eta = np.column_stack([g[f"e{i}"].values for i in range(len(PADDLE_ROW))])
     a_i, a_r, misfit = split_row(t, eta, np.asarray(PADDLE_ROW), omega, k, t_from, t[-1])
-    power = mean_beside_harmonics(t[win], g["pad_power"].values[win], omega)
+    # the mean fitted beside the first harmonics: the rest force times the paddle's velocity
+    # (23 W/m at omega beside a mean of 0.76 in the linear piston flume) leaves a window's
+    # plain mean off unless the window is whole periods to the sample
+    power = float(st.harmonics_fit(t[win], g["pad_power"].values[win], omega, 3)[0][0])
     e_cg = (case.fluid.density * case.gravity / 8
             * theory.group_velocity(w["period"], w["depth"], case.gravity))
     flux, net = e_cg * w["height"] ** 2, e_cg * 4 * (abs(a_i) ** 2 - abs(a_r) ** 2)
