@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from csph_cli.model import params as pm
-from csph_cli.model.absorption import filter_return
+from csph_cli.model.absorption import filter_constants, filter_return
 from csph_cli.model.paddle_state import new_paddle_state
 
 PERIOD, GAIN, COS = 1.0, 2.5, 0.8
@@ -19,11 +19,12 @@ def drive(signal, periods: float, q: float = 0.7):
     """(t, X_c, U_c) for D = signal(t), one step at a time."""
     prm = pm.pack(PAD_OMEGA=OMEGA, ABS_TAU=10 * PERIOD, ABS_Q=q, ABS_GAIN=GAIN, ABS_COS=COS)
     pst = new_paddle_state()
+    constants = filter_constants(prm)
     n = int(round(periods * PERIOD / DT))
     t = DT * np.arange(1, n + 1)
     out = np.empty((n, 2))
     for i in range(n):
-        out[i] = filter_return(prm, pst, signal(t[i]), DT)
+        out[i] = filter_return(prm, pst, signal(t[i]), DT, *constants)
     return t, out[:, 0], out[:, 1]
 
 

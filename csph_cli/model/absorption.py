@@ -98,11 +98,11 @@ def filter_constants(prm):
 
 
 @serial
-def filter_return(prm, pst, came_back, dt):
+def filter_return(prm, pst, came_back, dt, bw, scale, lead):
     """What came back (D) through the two slow-mean stages and the band-pass, one step of
-    length dt: the correction's excursion and velocity (X_c, U_c), before the limit."""
+    length dt: the correction's excursion and velocity (X_c, U_c), before the limit; bw,
+    scale, lead from filter_constants."""
     omega = prm[PAD_OMEGA]
-    bw, scale, lead = filter_constants(prm)
     # the slow mean of D (the gauge's bias at rest, a set-up) is taken out before the filter,
     # starting from the first value, so that a constant bias never offsets the paddle
     if pst[RETURN_MEAN_STARTED] == 0.0:
@@ -144,7 +144,7 @@ def absorb_step(S, prm, pst, cstart, t, dt):
     u_quad = -scale * bw * omega * pst[BANDPASS_X1]
     turn = omega * delay + lead
     u_own = u_c * math.cos(turn) - u_quad * math.sin(turn)
-    cx, cu = filter_return(prm, pst, eta_m - (u_target + u_own) / gain, dt)
+    cx, cu = filter_return(prm, pst, eta_m - (u_target + u_own) / gain, dt, bw, scale, lead)
     limit = prm[ABS_LIMIT]
     if cx > limit:
         cx, cu = limit, 0.0
