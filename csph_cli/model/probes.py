@@ -119,25 +119,52 @@ def wet_fraction(S, prm, cstart, xp, zp):
     return fluid / max(1.0 - wall, 0.2)  # a point inside the solid has no fluid share to find
 
 
+FULL = 0.99  # of the kernel sum's plateau: the water fills the kernel there (beyond its noise)
+
+
 @serial
 def surface_level(S, prm, cstart, xp, z_lo, z_hi, dz):
-    """Free surface above (xp, z_lo): the first height where the kernel sum falls below 1/2.
+    """Free surface above (xp, z_lo): the water's depth in the column as the kernel spreads it,
+    z_lo plus the wet fraction's integral (trapezoids of dz) up to where no fluid is within the
+    kernel's reach (droplets higher up left out).
 
-    Scans upward in steps dz from z_lo (just above the bed) and interpolates linearly between
-    the last wet and first dry sample; NaN if the column is dry at z_lo.
+    The integral over a column of sum_f V_f W is sum_f V_f times the kernel's marginal in x, the
+    water's volume per length there, however its particles are arranged under the surface; a
+    threshold (where the wet fraction falls below 1/2) follows the arrangement instead, and
+    rises as the lattice's top rows fill in while the water's volume and its highest particle
+    stay put (0.2 dx in 30 s, a still tank at dx 0.04). Beside Lennard-Jones walls, which the
+    wet fraction does not take out, the fluid's kernel sum is short wherever a wall or the bed
+    cuts the kernel: there the integral is taken over its plateau (its highest value in the
+    column) from the highest point where it reaches FULL of that. NaN if the column is dry
+    (wet fraction below 1/2) at z_lo.
     """
-    prev_z = z_lo
-    prev_w = wet_fraction(S, prm, cstart, xp, z_lo)
-    if prev_w < 0.5:
+    w = wet_fraction(S, prm, cstart, xp, z_lo)
+    if w < 0.5:
         return math.nan
-    z = z_lo + dz
-    while z <= z_hi:
-        wz = wet_fraction(S, prm, cstart, xp, z)
-        if wz < 0.5:
-            return prev_z + (prev_w - 0.5) / (prev_w - wz) * (z - prev_z)
-        prev_z, prev_w = z, wz
+    cut = int(prm[BOUNDARY]) == BOUNDARY_LENNARD_JONES
+    plateau = 1.0
+    top = z_hi
+    if cut:
+        plateau, top = w, z_lo
+        while top + dz <= z_hi and w > 0.0:
+            top += dz
+            w = wet_fraction(S, prm, cstart, xp, top)
+            plateau = max(plateau, w)
+        w = wet_fraction(S, prm, cstart, xp, z_lo)
+    prev_w = w / plateau
+    base, depth = z_lo, 0.0
+    z = z_lo
+    while z + dz <= top + 0.5 * dz:
         z += dz
-    return z_hi
+        wz = wet_fraction(S, prm, cstart, xp, z) / plateau
+        if cut and wz >= FULL:
+            base, depth = z, 0.0
+        else:
+            depth += 0.5 * (prev_w + wz) * dz
+            if wz == 0.0:
+                break
+        prev_w = wz
+    return base + depth
 
 
 @serial
