@@ -89,10 +89,9 @@ def test_with_absorption_the_standing_wave_settles_without_it_it_beats(flume_run
 
 def test_the_absorbing_paddle_does_not_drift(flume_runs):
     """The correction's mean over the last periods stays a small fraction of the stroke.
-    The still level read in front of this paddle creeps up by about 0.4 mm/s as the lattice
-    under the surface fills in; through a single slow-mean stage that held the paddle 7.2 mm
-    (10 % of its stroke) off its mean position, with the second stage (and the lead turned
-    back) 0.56 mm."""
+    Measured: 0.14 mm of its 69.7 mm stroke (de3bb10), the level read in front of the paddle
+    at rest rising 0.8 mm over 12 s as the water settles, which the two slow-mean stages take
+    out."""
     info = flume_runs["active"].summary["absorption"]
     assert abs(info["correction_mean_last_10_periods"]) < 0.1 * info["stroke"]
 

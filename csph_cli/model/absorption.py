@@ -64,14 +64,13 @@ from .params import (
     ZMAX,
     H,
 )
-from .probes import surface_crossing
+from .probes import surface_level
 
 
 @serial
 def surface_before_paddle(S, prm, pst, cstart, t):
     """eta_M: the mean surface height (z) at three points 2 h, 2.5 h and 3 h in front of the
-    paddle's still-water point at time t, scanned up from ABS_SCAN_FROM (mid-depth) to where the wet
-    fraction falls through 1/2 (probes.surface_crossing); NaN if none is
+    paddle's still-water point at time t, scanned up from ABS_SCAN_FROM (mid-depth); NaN if none is
     wet."""
     d = -1.0 if prm[PAD_DIR] < 0.0 else 1.0
     x_swl = prm[PAD_X] + d * excursion_now(prm, pst, t)[0]
@@ -79,7 +78,7 @@ def surface_before_paddle(S, prm, pst, cstart, t):
     total, wet = 0.0, 0
     for j in range(3):
         xp = x_swl + d * (prm[ABS_OFFSET] + (j - 1) * 0.5 * h)
-        level = surface_crossing(S, prm, cstart, xp, prm[ABS_SCAN_FROM], prm[ZMAX], 0.25 * h)
+        level = surface_level(S, prm, cstart, xp, prm[ABS_SCAN_FROM], prm[ZMAX], 0.25 * h)
         if math.isfinite(level):
             total += level
             wet += 1

@@ -168,29 +168,6 @@ def surface_level(S, prm, cstart, xp, z_lo, z_hi, dz):
 
 
 @serial
-def surface_crossing(S, prm, cstart, xp, z_lo, z_hi, dz):
-    """Free surface above (xp, z_lo): the first height where the wet fraction falls below 1/2
-    (scanned up in steps dz, linear between the last wet and the first dry sample); NaN if the
-    column is dry at z_lo. It follows the particles' arrangement under the surface (in still
-    water it rises 0.2 dx in 30 s at dx 0.04), and reads a wave's amplitude 1.5-2.3 % above
-    surface_level. The absorbing paddle reads it: its slow means take the creep out, and its
-    own waves' model, linear theory, stands nearer this reading (docs/verification/
-    absorption.md)."""
-    prev_z = z_lo
-    prev_w = wet_fraction(S, prm, cstart, xp, z_lo)
-    if prev_w < 0.5:
-        return math.nan
-    z = z_lo + dz
-    while z <= z_hi:
-        wz = wet_fraction(S, prm, cstart, xp, z)
-        if wz < 0.5:
-            return prev_z + (prev_w - 0.5) / (prev_w - wz) * (z - prev_z)
-        prev_z, prev_w = z, wz
-        z += dz
-    return z_hi
-
-
-@serial
 def runup_level(S, prm, cstart, x0, z0, tx, tz, nx, nz, offset, length, ds, bridge, share):
     """Run-up along a face, as a wire `offset` in front of it reads it: from (x0, z0) on the
     face (the wire at (x0, z0) + offset (nx, nz)), up along (tx, tz) in steps ds, the height
