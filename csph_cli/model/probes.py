@@ -142,28 +142,23 @@ def surface_level(S, prm, cstart, xp, z_lo, z_hi, dz):
     if w < 0.5:
         return math.nan
     cut = int(prm[BOUNDARY]) == BOUNDARY_LENNARD_JONES
-    plateau = 1.0
-    top = z_hi
-    if cut:
-        plateau, top = w, z_lo
-        while top + dz <= z_hi and w > 0.0:
-            top += dz
-            w = wet_fraction(S, prm, cstart, xp, top)
-            plateau = max(plateau, w)
-        w = wet_fraction(S, prm, cstart, xp, z_lo)
-    prev_w = w / plateau
+    # beside Lennard-Jones walls the plateau is the highest value so far: the base is always at
+    # or above the highest value's sample, so from there on the plateau is the column's own
+    plateau = w if cut else 1.0
+    prev_w = 1.0 if cut else w
     base, depth = z_lo, 0.0
-    z = z_lo
-    while z + dz <= top + 0.5 * dz:
-        z += dz
-        wz = wet_fraction(S, prm, cstart, xp, z) / plateau
-        if cut and wz >= FULL:
+    z = z_lo + dz
+    while z <= z_hi:
+        w = wet_fraction(S, prm, cstart, xp, z)
+        if cut and w >= FULL * plateau:
+            plateau = max(plateau, w)
             base, depth = z, 0.0
         else:
-            depth += 0.5 * (prev_w + wz) * dz
-            if wz == 0.0:
+            depth += 0.5 * (prev_w + w / plateau) * dz
+            if w == 0.0:
                 break
-        prev_w = wz
+        prev_w = w / plateau
+        z += dz
     return base + depth
 
 
