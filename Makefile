@@ -62,6 +62,7 @@ validate: $(VENV)/.installed
 	$(BIN)/csph validate loads
 	$(BIN)/csph validate stokes
 	$(BIN)/csph validate progressive_streaming
+	$(BIN)/csph validate surface_gauge
 
 # the absorbing paddle and the damping zone (3 runs, about 20 min on one core), and the vertical
 # wall's bed streaming against Longuet-Higgins, both schemes (2 runs, about 40 min on 2 cores)

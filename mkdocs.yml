@@ -27,6 +27,7 @@ nav:
       - Validations: verification/validation.md
       - Zhang 2001, a standing wave: verification/zhang2001.md
       - Still tank: verification/still_tank.md
+      - The surface gauge: verification/surface_gauge.md
       - Wave propagation: verification/propagation.md
       - Dam breaks: verification/dambreak.md
       - Absorbing paddle: verification/absorption.md

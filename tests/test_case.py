@@ -271,6 +271,17 @@ def test_velocity_gauge_needs_z_and_surface_forbids_it():
     assert msg.startswith("c.yaml: gauges.points.0.z: not used by surface gauges (got 0.1)")
 
 
+def test_a_surface_method_only_on_surface_gauges_and_one_of_two():
+    msg = dict_error(gauges_case([{"name": "v", "kind": "velocity", "x": 1.0, "z": 0.1,
+                                   "method": "threshold"}]))
+    assert msg.startswith("c.yaml: gauges.points.0.method: not used by velocity gauges "
+                          "(got 'threshold')"), msg
+    msg = dict_error(gauges_case([{"name": "s", "kind": "surface", "x": 1.0,
+                                   "method": "crossing"}]))
+    assert msg.startswith("c.yaml: gauges.points.0.method:"), msg
+    assert "depth" in msg and "threshold" in msg, msg
+
+
 def test_both_height_and_stroke(tmp_path):
     msg = file_error(tmp_path, MINIMAL.replace("stroke: 0.1", "stroke: 0.1, height: 0.05"))
     assert "geometry.wavemaker: exactly one of height or stroke must be given" in msg

@@ -54,3 +54,31 @@ def test_a_dry_column_reads_nothing():
     dx = 0.05
     model = _tank("modern", dx, 0.4)
     assert np.isnan(model.gauge_sampler([0.5], [0.6], ["surface"], 1.2, 0.25 * dx)()[0, 0])
+
+
+def test_the_threshold_method_reads_the_lattice_half_a_spacing_above_its_top_row():
+    """On the initial lattice the wet fraction falls through 1/2 at the top of the top row of
+    cells, as the column's depth reads it."""
+    dx, depth = 0.04, 0.4
+    model = _tank("modern", dx, depth)
+    xs = [0.3, 0.5 + 0.25 * dx]
+    level = model.gauge_sampler(xs, [dx] * 2, ["surface_threshold"] * 2, 1.2, 0.25 * dx)()[:, 0]
+    assert np.max(np.abs(level - depth)) < 0.05 * dx, (level - depth) / dx
+
+
+def test_a_standing_start_carries_its_energy_and_both_methods_read_its_height(tmp_path,
+                                                                              monkeypatch):
+    """initial_wave.form standing: all the wave's energy kinetic at the start, rho g a^2 / 4 per
+    unit area; at the first peak (a quarter period on) the two methods read the row's first
+    harmonic within a few per cent of the energy's amplitude, the depth below it and the
+    threshold above (at dx 0.02 -1.3 % and +1.0 %: docs/verification/surface_gauge.md)."""
+    from csph_cli.workflows.validate import surface_gauge as sg
+
+    monkeypatch.setattr(sg, "DEPTH", 0.32)  # eight rows at dx 0.04
+    monkeypatch.setattr(sg, "PERIODS", 1)
+    result = sg.run_surface_gauge(tmp_path, spacing=0.04, echo=lambda *a: None)
+    assert abs(result["energy_amplitude_start"] / (0.5 * sg.HEIGHT) - 1.0) < 0.005
+    depth = result["methods"]["depth"]["height_ratio"]["value"]
+    threshold = result["methods"]["threshold"]["height_ratio"]["value"]
+    assert 0.95 < depth < 1.0 < threshold < 1.03, (depth, threshold)
+    assert result["methods"]["depth"]["mean_level_drift_dx"]["value"] < 0.02

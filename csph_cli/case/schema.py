@@ -419,6 +419,9 @@ class Gauge(_Model):
     about: Point | None = None
     # wall_pressure: the face over which the transducer averages (m); None: one spacing
     diameter: Pos | None = None
+    # surface: read by the column's depth (its water's volume per length) or by where the wet
+    # fraction falls through 1/2, as DualSPHysics' gauges read (docs/verification/surface_gauge.md)
+    method: Literal["depth", "threshold"] | None = None
 
     @field_validator("name")
     @classmethod
@@ -433,12 +436,12 @@ class Gauge(_Model):
         needs = {"surface": ("x",), "overtopping": ("x",), "velocity": ("x", "z"),
                  "pressure": ("x", "z"), "wall_pressure": ("x", "z"), "force": ("part",),
                  "runup": ("x", "z")}[self.kind]
-        takes = {"wall_pressure": ("x", "z", "diameter"), "force": ("part", "about")}.get(
-            self.kind, needs)
+        takes = {"wall_pressure": ("x", "z", "diameter"), "force": ("part", "about"),
+                 "surface": ("x", "method")}.get(self.kind, needs)
         for key in needs:
             if getattr(self, key) is None:
                 raise _fail(f"required for {self.kind} gauges", key=key)
-        for key in ("x", "z", "part", "about", "diameter"):
+        for key in ("x", "z", "part", "about", "diameter", "method"):
             if key not in takes and getattr(self, key) is not None:
                 raise _fail(f"not used by {self.kind} gauges", key=key, got=getattr(self, key),
                             allowed=", ".join(takes))
@@ -481,12 +484,14 @@ class Forcing(_Model):
 
 
 class InitialWave(_Model):
-    """A periodic flume started from a linear progressive wave travelling towards +x: surface
+    """A periodic flume started from a linear wave: progressive, travelling towards +x, surface
     a cos(k (x - x0)) with its velocity and pressure from linear theory (`csph validate
-    progressive_streaming`). Its wavelength is the period over `wave_lengths`; its wave period
-    follows from the dispersion relation."""
-    height: Pos  # m, crest to trough
+    progressive_streaming`); or standing, a cos(k (x - x0)) sin(omega t), started flat at rest
+    level with its velocities at their largest (`csph validate surface_gauge`). Its wavelength
+    is the period over `wave_lengths`; its wave period follows from the dispersion relation."""
+    height: Pos  # m, crest to trough (at an antinode, for a standing wave)
     wave_lengths: Annotated[int, Strict(), Field(ge=1, le=100)] = 1  # in the period
+    form: Literal["progressive", "standing"] = "progressive"
 
 
 class Case(_Model):

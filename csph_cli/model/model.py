@@ -44,7 +44,9 @@ from .state import (
 )
 from .step import STATUS_TEXT, advance
 
-GAUGE_KIND = {"surface": 0, "velocity": 1, "pressure": 2, "overtopping": 3}
+# a surface gauge read by its column depth (0) or its threshold (4): probes.sample_points
+GAUGE_KIND = {"surface": 0, "velocity": 1, "pressure": 2, "overtopping": 3,
+              "surface_threshold": 4}
 
 
 class _PhysicsMethods:

@@ -163,6 +163,28 @@ def surface_level(S, prm, cstart, xp, z_lo, z_hi, dz):
 
 
 @serial
+def surface_crossing(S, prm, cstart, xp, z_lo, z_hi, dz):
+    """Free surface above (xp, z_lo) as DualSPHysics' gauges read it: the first height where the
+    wet fraction falls below 1/2 (scanned up in steps dz, linear between the last wet and the
+    first dry sample); NaN if the column is dry at z_lo. It follows where the particles stand,
+    so it reads a wave's amplitude nearer its energy's than surface_level does, and it follows
+    their arrangement under the surface too, so a still level read so rises as the top rows
+    fill in (docs/verification/surface_gauge.md)."""
+    prev_z = z_lo
+    prev_w = wet_fraction(S, prm, cstart, xp, z_lo)
+    if prev_w < 0.5:
+        return math.nan
+    z = z_lo + dz
+    while z <= z_hi:
+        wz = wet_fraction(S, prm, cstart, xp, z)
+        if wz < 0.5:
+            return prev_z + (prev_w - 0.5) / (prev_w - wz) * (z - prev_z)
+        prev_z, prev_w = z, wz
+        z += dz
+    return z_hi
+
+
+@serial
 def runup_level(S, prm, cstart, x0, z0, tx, tz, nx, nz, offset, length, ds, bridge, share):
     """Run-up along a face, as a wire `offset` in front of it reads it: from (x0, z0) on the
     face (the wire at (x0, z0) + offset (nx, nz)), up along (tx, tz) in steps ds, the height
@@ -233,14 +255,18 @@ def volume_beyond(S, xp):
 
 @parallel
 def sample_points(S, prm, cstart, xs, zs, kinds, z_hi, dz, out):
-    """All gauges at once into out (n_gauges, 2): kind 0 surface level (scanned up from zs),
-    1 velocity (u, w at zs), 2 pressure (p at zs), 3 fluid volume beyond xs."""
+    """All gauges at once into out (n_gauges, 2): kind 0 surface level (the column's depth,
+    scanned up from zs), 1 velocity (u, w at zs), 2 pressure (p at zs), 3 fluid volume beyond
+    xs, 4 surface level where the wet fraction falls through 1/2."""
     for g in prange(xs.shape[0]):
         if kinds[g] == 3:
             out[g, 0] = volume_beyond(S, xs[g])
             out[g, 1] = math.nan
         elif kinds[g] == 0:
             out[g, 0] = surface_level(S, prm, cstart, xs[g], zs[g], z_hi, dz)
+            out[g, 1] = math.nan
+        elif kinds[g] == 4:
+            out[g, 0] = surface_crossing(S, prm, cstart, xs[g], zs[g], z_hi, dz)
             out[g, 1] = math.nan
         else:
             u, w, p = interpolate_at(S, prm, cstart, xs[g], zs[g])

@@ -81,7 +81,11 @@ class GaugeWriter:
                 specs = [(name, "m", "run-up: height above still water of the highest wetted "
                           f"point up the face from {_where(x, z)}")]
             elif kind == "surface":
-                specs = [(name, "m", f"free-surface elevation above still water at x={x:g} m")]
+                pos["method"] = g.get("method", "depth")
+                read = {"depth": "the water's depth in the column",
+                        "threshold": "where the wet fraction falls through 1/2"}[pos["method"]]
+                specs = [(name, "m", f"free-surface elevation above still water at x={x:g} m "
+                          f"({read})")]
             elif kind == "overtopping":
                 specs = [(name, "m3/m", f"volume per metre width passed over x={x:g} m")]
             elif kind == "velocity":

@@ -56,8 +56,9 @@ class GaugeOutput(Callback):
         self.schedule = Schedule(interval)
         self.still = still_level
         zs = [scan_from[k] if g["kind"] == "surface" else g["z"] for k, g in enumerate(gauges)]
-        self.sample = model.gauge_sampler([g["x"] for g in gauges], zs,
-                                          [g["kind"] for g in gauges], z_top, scan_step)
+        codes = ["surface_threshold" if g.get("method") == "threshold" else g["kind"]
+                 for g in gauges]
+        self.sample = model.gauge_sampler([g["x"] for g in gauges], zs, codes, z_top, scan_step)
         self.flush_wall = flush_wall
         self._last_flush = time.perf_counter()
         self._volume0 = None  # overtopping: the volume beyond each gauge at the start

@@ -191,7 +191,8 @@ def _initial_wave(case: Case, wall_segs, period, still):
     bed = float(beds[0])
     iw = case.initial_wave
     try:
-        wave = wave_start(iw.height, iw.wave_lengths, period[1], still - bed, case.gravity)
+        wave = wave_start(iw.height, iw.wave_lengths, period[1], still - bed, case.gravity,
+                          standing=iw.form == "standing")
     except ValueError as err:
         raise SceneError(str(err)) from None
     return wave, bed

@@ -153,6 +153,13 @@ def _progressive(r: Request) -> Path:
     return r.out / "report.md"
 
 
+def _surface_gauge(r: Request) -> Path:
+    from .surface_gauge import run_surface_gauge
+
+    run_surface_gauge(r.out, spacing=r.spacing, sph=r.sph_of(r.schemes[0]), echo=r.echo)
+    return r.out / "report.md"
+
+
 _RUN = frozenset({"spacing", "end", "scheme", "set"})
 VALIDATIONS: dict[str, Validation] = {v.name: v for v in (
     Validation("zhang2001", "the paper's standing wave at a wall against Zhang et al. 2001 and "
@@ -184,4 +191,7 @@ VALIDATIONS: dict[str, Validation] = {v.name: v for v in (
     Validation("progressive_streaming", "the mean flow under a progressive wave in a "
                "periodic flume, Eulerian and Lagrangian, against Longuet-Higgins",
                frozenset({"spacing", "set"}), _progressive, schemes=("modern",)),
+    Validation("surface_gauge", "a standing wave's height from its energy against the surface "
+               "gauges' two methods, in a periodic flume", frozenset({"spacing", "set"}),
+               _surface_gauge, schemes=("modern",)),
 )}
