@@ -40,8 +40,14 @@ def write_frame(writer: FrameWriter, model: Model):
                         p["id"], p["kind"])
 
 
+FLUSH_SHARE = 0.005  # of the run's wall time, at most, spent rewriting gauges.nc
+
+
 class GaugeOutput(Callback):
-    """Samples every gauge each `interval`; the file is rewritten every `flush_wall` seconds."""
+    """Samples every gauge each `interval`; the file is rewritten every `flush_wall` seconds
+    of wall time, or less often where a rewrite takes longer than FLUSH_SHARE of that (the
+    whole series is written each time, so a rewrite grows with the run: 0.13 s at 0.6 s into
+    the Zhang validation's 83 gauges, dx 0.02, which every 5 s cost 2.6 % of the run)."""
 
     stateful = True
 
@@ -60,6 +66,7 @@ class GaugeOutput(Callback):
                  for g in gauges]
         self.sample = model.gauge_sampler([g["x"] for g in gauges], zs, codes, z_top, scan_step)
         self.flush_wall = flush_wall
+        self._flush_gap = flush_wall
         self._last_flush = time.perf_counter()
         self._volume0 = None  # overtopping: the volume beyond each gauge at the start
 
@@ -81,12 +88,14 @@ class GaugeOutput(Callback):
         if self.walls is not None:
             values.update(self.walls.values())
         self.writer.append(sim.model.t, values)
-        if time.perf_counter() - self._last_flush > self.flush_wall:
+        if time.perf_counter() - self._last_flush > self._flush_gap:
             self.flush()
 
     def flush(self) -> None:
+        start = time.perf_counter()
         self.writer.flush()
         self._last_flush = time.perf_counter()
+        self._flush_gap = max(self.flush_wall, (self._last_flush - start) / FLUSH_SHARE)
 
     def state(self):
         return {"series": self.writer.state(),
