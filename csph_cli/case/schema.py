@@ -445,6 +445,8 @@ class Gauge(_Model):
             if key not in takes and getattr(self, key) is not None:
                 raise _fail(f"not used by {self.kind} gauges", key=key, got=getattr(self, key),
                             allowed=", ".join(takes))
+        if self.kind == "surface" and self.method is None:
+            self.method = "depth"
         return self
 
 

@@ -45,9 +45,9 @@ FLUSH_SHARE = 0.005  # of the run's wall time, at most, spent rewriting gauges.n
 
 class GaugeOutput(Callback):
     """Samples every gauge each `interval`; the file is rewritten every `flush_wall` seconds
-    of wall time, or less often where a rewrite takes longer than FLUSH_SHARE of that (the
-    whole series is written each time, so a rewrite grows with the run: 0.13 s at 0.6 s into
-    the Zhang validation's 83 gauges, dx 0.02, which every 5 s cost 2.6 % of the run)."""
+    of wall time, or less often where a rewrite would take more than FLUSH_SHARE of the time
+    between rewrites: each rewrite writes the whole series, and netCDF's cost a variable makes
+    it 0.13 s for the Zhang validation's 83 gauges (every 5 s, 2.6 % of that run)."""
 
     stateful = True
 

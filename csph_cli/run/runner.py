@@ -70,7 +70,7 @@ def gauge_specs(case: Case) -> list[dict]:
     return [{"name": g.name, "kind": g.kind, "x": g.x, "z": g.z, "part": g.part,
              "about": g.about,
              "diameter": g.diameter if g.diameter is not None else case.fluid.spacing,
-             **({"method": g.method or "depth"} if g.kind == "surface" else {})}
+             **({"method": g.method} if g.kind == "surface" else {})}
             for g in case.gauges.points]
 
 
