@@ -37,7 +37,7 @@ from .params import (
     VISCOSITY,
     VISCOSITY_LAMINAR_SPS,
 )
-from .rates_modern import compute_rates_modern
+from .rates_modern import compute_rates_modern_once
 from .shepard import shepard_filter, shepard_filter_hydrostatic
 from .shifting import apply_shifting
 from .state import N_CARRIED, PADDLE_POWER
@@ -80,9 +80,10 @@ def finish_densities(S, n, prm):
 
 @serial
 def advance_modern(S, S2, prm, pst, cstart, cell_of, cursor, order, t, t_stop, step, max_steps,
-                   integrator, record, count):
+                   integrator, record, count, pairs):
     """Whole steps from t until t_stop or max_steps, as `step.advance` (same return tuple); the
-    casualties of `out_of_range: retire` go to record / count (casualties.py)."""
+    casualties of `out_of_range: retire` go to record / count (casualties.py); pairs: the
+    preset's fluid pairs' sums (rates_modern.compute_rates_modern_once)."""
     n = S.shape[1]
     has_paddle = prm[PAD_TYPE] != PADDLE_NONE
     absorbing = has_paddle and prm[ABS_GAIN] > 0.0  # geometry.wavemaker.absorption: active
@@ -102,7 +103,7 @@ def advance_modern(S, S2, prm, pst, cstart, cell_of, cursor, order, t, t_stop, s
         swapped = not swapped
         prepare_rates(S, n, prm, cstart)
         body_force_now(prm, t)
-        compute_rates_modern(S, n, prm, cstart)
+        compute_rates_modern_once(S, n, prm, cstart, pairs)
     while t < t_stop and taken < max_steps:
         bin_particles(S, n, prm, cell_of, cursor, cstart, order)
         permute_carried(S, S2, order, n, rows)
@@ -117,7 +118,7 @@ def advance_modern(S, S2, prm, pst, cstart, cell_of, cursor, order, t, t_stop, s
         if not pec:  # PEC predicts with the rates of the step before
             prepare_rates(S, n, prm, cstart)
             body_force_now(prm, t)
-            compute_rates_modern(S, n, prm, cstart)
+            compute_rates_modern_once(S, n, prm, cstart, pairs)
         dt = time_step(S, n, prm)
         dt_smallest = min(dt_smallest, dt)
         if not dt >= prm[DT_MIN]:
@@ -136,7 +137,7 @@ def advance_modern(S, S2, prm, pst, cstart, cell_of, cursor, order, t, t_stop, s
         finish_densities(S, n, prm)
         prepare_rates(S, n, prm, cstart)
         body_force_now(prm, t + 0.5 * dt)
-        compute_rates_modern(S, n, prm, cstart)
+        compute_rates_modern_once(S, n, prm, cstart, pairs)
         if has_paddle:
             work += dt * paddle_power(S, n)
         if integrator == SYMPLECTIC:

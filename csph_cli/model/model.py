@@ -16,6 +16,7 @@ from .loads import boundary_reactions
 from .loop_modern import advance_modern
 from .paddle import move_paddle
 from .paddle_state import new_paddle_state
+from .pairs_once import ACC_ROWS
 from .probes import gauge_buffer, runup_level, sample_points, surface_share
 from .state import (
     FIXED,
@@ -237,6 +238,8 @@ class Model:
         self.dt_smallest = math.inf
         self.paddle_work = 0.0
         self._record, self._count = casualty_buffer()
+        # the modern preset's fluid pairs, each taken once (pairs_once.py): their sums
+        self._pairs = np.zeros((n if not ph.paper_loop else 1, ACC_ROWS))
         self.casualties: list[dict] = []
         self.paddle_state = new_paddle_state()  # the absorber's correction (paddle_state.py)
         if ph.paper_loop:
@@ -313,7 +316,7 @@ class Model:
             t, step, taken, status, bad, retired, dt_small, swapped, work, dev = advance_modern(
                 self.S, self.S2, self.prm, self.paddle_state, self.cstart, self._cell_of,
                 self._cursor, self._order, self.t, t_stop, self.step, max_steps,
-                self._integrator, self._record, self._count)
+                self._integrator, self._record, self._count, self._pairs)
             self._collect_casualties()
         if swapped:  # the state ended in the second buffer: swap the Python references back
             self.S, self.S2 = self.S2, self.S

@@ -9,6 +9,8 @@ divisions dominate the cost of a pair."""
 
 import math
 
+import numpy as np
+
 from .boundary_mdbc import contact_guard_factor, pressure_term_against_mdbc
 from .cells import cell_coords, fluid_segment, row_segment, row_segments
 from .diffusion import (
@@ -20,6 +22,7 @@ from .diffusion import (
 )
 from .jit import kernel, parallel, prange, serial
 from .kernel import kernel_grad_factor, kernel_w
+from .pairs_once import ACC_ROWS, fluid_pairs_once
 from .params import (
     ALPHA,
     B_TAIT,
@@ -52,6 +55,7 @@ from .params import (
     SIGMA_K,
     VISCOSITY,
     VISCOSITY_ARTIFICIAL,
+    VISCOSITY_LAMINAR,
     VISCOSITY_LAMINAR_SPS,
     WALL_VISCOSITY,
     XSPH,
@@ -260,10 +264,40 @@ def compute_rates_modern(S, n, prm, cstart):
     compute_rates_modern_paths(S, n, prm, cstart, True)
 
 
-@parallel
+@serial
+def compute_rates_modern_once(S, n, prm, cstart, pairs):
+    """compute_rates_modern, with the preset's fluid-fluid pairs taken once each
+    (pairs_once.py; pairs: its (>= n, ACC_ROWS) accumulator) where the run's options are the
+    preset's; the same rates to round-off, the same to the bit on any thread count."""
+    if preset_options(prm) and pairs.shape[0] >= n:
+        fluid_pairs_once(S, n, prm, cstart, pairs)
+        gather_rates(S, n, prm, cstart, True, pairs, True)
+    else:
+        gather_rates(S, n, prm, cstart, True, pairs, False)
+
+
+@serial
 def compute_rates_modern_paths(S, n, prm, cstart, specialise):
     """compute_rates_modern; specialise=False runs the general loops even where the run's
     options are the preset's (the test that both paths agree to the bit)."""
+    gather_rates(S, n, prm, cstart, specialise, np.zeros((1, ACC_ROWS)), False)
+
+
+@kernel
+def preset_options(prm):
+    """Whether the run's options are the preset's: Wendland, the laminar term alone, Fourtakas,
+    no XSPH, no shifting, mDBC walls with the contact guard (the wall's velocity, mirrored or
+    not, left to the run)."""
+    return (int(prm[KERNEL]) == 1 and int(prm[VISCOSITY]) == VISCOSITY_LAMINAR
+            and int(prm[DIFFUSION]) == DIFFUSION_FOURTAKAS and prm[XSPH] == 0.0
+            and not prm[SHIFT_A] > 0.0 and int(prm[BOUNDARY]) == BOUNDARY_MDBC
+            and prm[GUARD_R0] > 0.0)
+
+
+@parallel
+def gather_rates(S, n, prm, cstart, specialise, pairs, once):
+    """compute_rates_modern_paths; once: the fluid-fluid pairs' sums are in pairs already
+    (fluid_pairs_once), and the gather adds the boundary's."""
     h, sigma, code = prm[H], prm[SIGMA_K], int(prm[KERNEL])
     eta2, alpha, beta, eps = prm[R2_SOFTENING], prm[ALPHA], prm[BETA], prm[XSPH]
     lj_d, r0, n1, n2 = prm[LJ_D], prm[LJ_R0], prm[LJ_N1], prm[LJ_N2]
@@ -336,6 +370,8 @@ def compute_rates_modern_paths(S, n, prm, cstart, specialise):
         cgx = 0.0
         cgz = 0.0
         divr = 0.0
+        if once:
+            drho, ax, az, vsig = pairs[a, 0], pairs[a, 1], pairs[a, 2], pairs[a, 3]
         gra_x, gra_z = S[GRX, a], S[GRZ, a]
         pr2_a = S[PR2, a]
         txx_a = txz_a = tzz_a = 0.0
@@ -347,6 +383,8 @@ def compute_rates_modern_paths(S, n, prm, cstart, specialise):
                 first, last, shift = row_segment(cstart, prm, ix, jz, reach, seg)
                 xa_image = xa + shift  # as this range sees it
                 if fluid_segment(seg, prm):
+                    if once:  # taken already, each pair once
+                        continue
                     # fluid neighbours: no test of a neighbour's kind (the cells hold them
                     # apart); the preset's options as constants, so that its loop carries none
                     # of the other options' branches
