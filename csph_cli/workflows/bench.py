@@ -21,7 +21,7 @@ from ..model.cells import bin_particles, count_pairs, permute_carried
 from ..model.eos import equation_of_state
 from ..model.loop_modern import finish_densities, prepare_rates
 from ..model.rates import compute_rates
-from ..model.rates_modern import compute_rates_modern
+from ..model.rates_modern import compute_rates_modern_once
 from ..model.state import N_CARRIED, N_CARRIED_PAPER
 from ..model.step import final_step, half_step, save_start, time_step
 from ..model.symplectic import (
@@ -150,7 +150,7 @@ def phase_split_modern(model, steps: int) -> dict:
         S, S2 = S2, S
         t1 = time.perf_counter()
         prepare_rates(S, n, prm, model.cstart)
-        compute_rates_modern(S, n, prm, model.cstart)
+        compute_rates_modern_once(S, n, prm, model.cstart, model._pairs)
         t2 = time.perf_counter()
         dt = time_step(S, n, prm)
         save_start(S, n)
@@ -162,7 +162,7 @@ def phase_split_modern(model, steps: int) -> dict:
         finish_densities(S, n, prm)
         t3 = time.perf_counter()
         prepare_rates(S, n, prm, model.cstart)
-        compute_rates_modern(S, n, prm, model.cstart)
+        compute_rates_modern_once(S, n, prm, model.cstart, model._pairs)
         t4 = time.perf_counter()
         if symplectic:
             symplectic_correct(S, n, prm, dt)
