@@ -18,6 +18,7 @@ from .paddle import move_paddle
 from .paddle_state import new_paddle_state
 from .pairs_once import ACC_ROWS
 from .probes import gauge_buffer, runup_level, sample_points, surface_share
+from .rates_modern import preset_options
 from .state import (
     FIXED,
     FLUID,
@@ -238,8 +239,10 @@ class Model:
         self.dt_smallest = math.inf
         self.paddle_work = 0.0
         self._record, self._count = casualty_buffer()
-        # the modern preset's fluid pairs, each taken once (pairs_once.py): their sums
-        self._pairs = np.zeros((n if not ph.paper_loop else 1, ACC_ROWS))
+        # the modern preset's fluid pairs, each taken once (pairs_once.py): their sums; other
+        # options gather each pair from both sides and need none
+        once = not ph.paper_loop and preset_options(self.prm)
+        self._pairs = np.zeros((n if once else 1, ACC_ROWS))
         self.casualties: list[dict] = []
         self.paddle_state = new_paddle_state()  # the absorber's correction (paddle_state.py)
         if ph.paper_loop:
