@@ -323,10 +323,7 @@ def gather_rates(S, n, prm, cstart, specialise, pairs, once):
     segments = row_segments(prm)
     support2 = 4.0 * h * h
     inv_h = 1.0 / h  # q = r / h by a product: a division less per pair
-    # the preset's terms: Wendland, the laminar term alone, Fourtakas, no XSPH, no shifting,
-    # mDBC walls with the contact guard (the wall's velocity, mirrored or not, left to the run)
-    preset = specialise and (code == 1 and laminar and not sps and diffusion == DIFFUSION_FOURTAKAS
-                             and eps == 0.0 and not shifting and mdbc and not lj and guard)
+    preset = specialise and preset_options(prm)  # the preset's terms, compiled in below
     consts = (h, inv_h, sigma, eta2, support2, delta_hc, rho_ref, g, b_tait, gamma, nu, alpha,
               beta)
     wall_consts = (r0, lj_d, n1, n2, guard_r0, guard2, c_ref, wall_visc)
