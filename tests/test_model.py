@@ -21,6 +21,7 @@ from csph_cli.model.eos import (
     equation_of_state,
     tait_b,
     tait_density,
+    tait_powers,
     tait_pressure,
     tait_sound_speed,
 )
@@ -176,6 +177,15 @@ def test_tait_zero_at_reference_density():
     assert tait_pressure(RHO0, RHO0, B0, GAMMA) == 0.0
     assert tait_density(0.0, RHO0, B0, GAMMA) == RHO0
     assert tait_sound_speed(RHO0, RHO0, C0, GAMMA) == C0
+
+
+@pytest.mark.parametrize("gamma", [7.0, 1.4, 7.15])
+def test_tait_powers_by_products_match_pow(gamma):
+    """gamma 7 takes products, others pow: both give pow's x^gamma, x^((gamma-1)/2) to 2 ulp."""
+    for x in np.linspace(0.97, 1.05, 33):
+        x_gamma, x_half = tait_powers(x, gamma)
+        assert x_gamma == pytest.approx(x**gamma, rel=5e-16)
+        assert x_half == pytest.approx(x ** (0.5 * (gamma - 1.0)), rel=5e-16)
 
 
 @pytest.mark.parametrize("rho", [985.0, 1000.0, 1003.0, 1020.0])

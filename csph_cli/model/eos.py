@@ -11,15 +11,26 @@ def tait_b(rho_ref: float, c_ref: float, gamma: float) -> float:
 
 
 @kernel
+def tait_powers(x, gamma):
+    """x^gamma and x^((gamma - 1) / 2) for x = rho / rho0 (eq. 9): by products where gamma is 7,
+    as the paper and every preset have it (a pow costs some 25 ns, as much as the rest of a
+    particle's equation of state several times over), by pow otherwise."""
+    if gamma == 7.0:
+        x3 = x * x * x
+        return x3 * x3 * x, x3
+    return x ** gamma, x ** (0.5 * (gamma - 1.0))
+
+
+@kernel
 def tait_pressure(rho, rho_ref, b, gamma):
     """Eq. (9): p = B [(rho / rho0)^gamma - 1]."""
-    return b * ((rho / rho_ref) ** gamma - 1.0)
+    return b * (tait_powers(rho / rho_ref, gamma)[0] - 1.0)
 
 
 @kernel
 def tait_sound_speed(rho, rho_ref, c_ref, gamma):
     """c = sqrt(dp/drho) of eq. (9) = c_s (rho / rho0)^((gamma - 1) / 2)."""
-    return c_ref * (rho / rho_ref) ** (0.5 * (gamma - 1.0))
+    return c_ref * tait_powers(rho / rho_ref, gamma)[1]
 
 
 @kernel
@@ -27,9 +38,10 @@ def state_from_density(S, i, rho_ref, b, gamma, c_ref):
     """Particle i's pressure (eq. 9), sound speed, p / rho^2 and volume m / rho from its density:
     what the modern gather reads per neighbour (a division per particle, not per pair)."""
     rho = S[RHO, i]
-    p = tait_pressure(rho, rho_ref, b, gamma)
+    x_gamma, x_half = tait_powers(rho / rho_ref, gamma)
+    p = b * (x_gamma - 1.0)
     S[P, i] = p
-    S[C, i] = tait_sound_speed(rho, rho_ref, c_ref, gamma)
+    S[C, i] = c_ref * x_half
     S[PR2, i] = p / (rho * rho)
     S[VOL, i] = S[MASS, i] / rho
 
@@ -45,8 +57,9 @@ def equation_of_state(S, n, prm):
     rho_ref, b, gamma, c_ref = prm[RHO_REF], prm[B_TAIT], prm[GAMMA], prm[C_REF]
     for i in prange(n):
         if S[KIND, i] == FLUID:
-            S[P, i] = tait_pressure(S[RHO, i], rho_ref, b, gamma)
-            S[C, i] = tait_sound_speed(S[RHO, i], rho_ref, c_ref, gamma)
+            x_gamma, x_half = tait_powers(S[RHO, i] / rho_ref, gamma)
+            S[P, i] = b * (x_gamma - 1.0)
+            S[C, i] = c_ref * x_half
 
 
 

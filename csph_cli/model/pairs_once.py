@@ -3,12 +3,13 @@ written from the one evaluation (the root, the kernel's gradient and the product
 acc (DRHO, AX, AZ rows summed, VSIG the largest); rates_modern's gather adds the boundary's
 pairs and finishes.
 
-Each pair is taken by the particle of the lower index. The columns of cells are taken in
-2 reach + 1 passes by their index modulo that, the columns of one pass in parallel: a column's
-pairs write only into the columns within `reach` of it, so no two columns of a pass write into
-one particle, and every sum is taken in an order that the cells fix, the same whatever the
-thread count. Columns whose neighbours wrap round a periodic flume's seam, and those past the
-last whole set of passes, are taken after, one by one."""
+Each pair is taken by the particle of the lower index. The columns of cells are grouped in
+blocks of at least 2 reach columns, taken in two passes, the even blocks and then the odd, the
+blocks of one pass in parallel: a block's pairs write only into the columns within `reach` of
+it, so no two blocks of a pass write into one particle, and every sum is taken in an order that
+the cells fix, the same whatever the thread count. A block is walked row by row of cells, so
+that the neighbours' rows stay in the core's cache from one cell to the next. Columns whose
+neighbours wrap round a periodic flume's seam are taken after, one by one."""
 
 import math
 
@@ -37,7 +38,9 @@ from .terms import continuity_term
 from .viscosity import laminar_viscosity_reciprocal, momentum_pair
 
 ACC_ROWS = 4  # acc's columns: drho, ax, az (sums), vsig (the largest), a particle's in a row
-INTERLEAVE = 16  # a pass's columns dealt round so many ways (reversed_nibble)
+INTERLEAVE = 16  # a pass's blocks dealt round so many ways (reversed_nibble)
+TILE_COLUMNS = 16  # a tile's width in columns of cells, at least 2 reach
+TILE_ROWS = 16  # its height in rows of cells, at least reach
 
 
 @kernel
@@ -47,69 +50,67 @@ def reversed_nibble(v):
 
 
 @kernel
-def column_pairs_once(S, prm, cstart, acc, ix, consts):
-    """Every fluid pair whose lower-index particle lies in column ix (Wendland, the laminar
+def cell_pairs_once(S, prm, cstart, acc, ix, iz, consts):
+    """Every fluid pair whose lower-index particle lies in cell (ix, iz) (Wendland, the laminar
     term, Fourtakas' diffusion: the preset's terms, as rates_modern.fluid_pairs has them)."""
     h, inv_h, sigma, eta2, support2, delta_hc, rho_ref, g, b_tait, gamma, nu = consts
     reach = int(prm[CELL_REACH])
     segments = row_segments(prm)
     ncx, ncz = int(prm[NCX]), int(prm[NCZ])
-    ncells = ncx * ncz
-    for iz in range(ncz):
-        cell = ncells + iz * ncx + ix
-        for a in range(cstart[cell], cstart[cell + 1]):
-            xa, za, ua, wa = S[X, a], S[Z, a], S[U, a], S[W, a]
-            rho_a, m_a, v_a, pr2_a = S[RHO, a], S[MASS, a], S[VOL, a], S[PR2, a]
-            drho = 0.0
-            ax = 0.0
-            az = 0.0
-            vsig = acc[a, 3]
-            for jz in range(iz - reach, iz + reach + 1):
-                for seg in range(segments):
-                    if not fluid_segment(seg, prm):
+    cell = ncx * ncz + iz * ncx + ix
+    for a in range(cstart[cell], cstart[cell + 1]):
+        xa, za, ua, wa = S[X, a], S[Z, a], S[U, a], S[W, a]
+        rho_a, m_a, v_a, pr2_a = S[RHO, a], S[MASS, a], S[VOL, a], S[PR2, a]
+        drho = 0.0
+        ax = 0.0
+        az = 0.0
+        vsig = acc[a, 3]
+        for jz in range(iz, iz + reach + 1):  # the rows below hold lower indices only
+            for seg in range(segments):
+                if not fluid_segment(seg, prm):
+                    continue
+                first, last, shift = row_segment(cstart, prm, ix, jz, reach, seg)
+                xa_image = xa + shift
+                for b in range(max(first, a + 1), last):
+                    dx = xa_image - S[X, b]
+                    dz = za - S[Z, b]
+                    r2 = dx * dx + dz * dz
+                    if r2 >= support2:
                         continue
-                    first, last, shift = row_segment(cstart, prm, ix, jz, reach, seg)
-                    xa_image = xa + shift
-                    for b in range(max(first, a + 1), last):
-                        dx = xa_image - S[X, b]
-                        dz = za - S[Z, b]
-                        r2 = dx * dx + dz * dz
-                        if r2 >= support2:
-                            continue
-                        r = math.sqrt(r2)
-                        grad_f = kernel_grad_factor(r * inv_h, r, h, sigma, 1)
-                        m_b, rho_b, v_b, pr2_b = S[MASS, b], S[RHO, b], S[VOL, b], S[PR2, b]
-                        du = ua - S[U, b]
-                        dw = wa - S[W, b]
-                        vdotr = du * dx + dw * dz
-                        rho_sum = rho_a + rho_b
-                        inv_both = 1.0 / ((r2 + eta2) * rho_sum)
-                        inv_r2e = inv_both * rho_sum
-                        # a from b
-                        drho += continuity_term(m_b, grad_f, du, dw, dx, dz)
-                        drho += fourtakas_diffusion(
-                            diffusion_factor(delta_hc, v_b, grad_f, r2, inv_r2e), rho_a, rho_b,
-                            hydrostatic_density_difference(rho_ref, g, b_tait, gamma, dz))
-                        s = momentum_pair(m_b, pr2_a, pr2_b, 0.0, grad_f)
-                        sv = laminar_viscosity_reciprocal(m_b, nu, grad_f, r2, inv_both)
-                        ax += s * dx + sv * du
-                        az += s * dz + sv * dw
-                        # b from a: r, u and the kernel's gradient turn round
-                        acc[b, 0] += continuity_term(m_a, grad_f, -du, -dw, -dx, -dz)
-                        acc[b, 0] += fourtakas_diffusion(
-                            diffusion_factor(delta_hc, v_a, grad_f, r2, inv_r2e), rho_b, rho_a,
-                            hydrostatic_density_difference(rho_ref, g, b_tait, gamma, -dz))
-                        s = momentum_pair(m_a, pr2_b, pr2_a, 0.0, grad_f)
-                        sv = laminar_viscosity_reciprocal(m_a, nu, grad_f, r2, inv_both)
-                        acc[b, 1] -= s * dx + sv * du
-                        acc[b, 2] -= s * dz + sv * dw
-                        v = abs(h * vdotr * inv_r2e)
-                        vsig = max(vsig, v)
-                        acc[b, 3] = max(acc[b, 3], v)
-            acc[a, 0] += drho
-            acc[a, 1] += ax
-            acc[a, 2] += az
-            acc[a, 3] = vsig
+                    r = math.sqrt(r2)
+                    grad_f = kernel_grad_factor(r * inv_h, r, h, sigma, 1)
+                    m_b, rho_b, v_b, pr2_b = S[MASS, b], S[RHO, b], S[VOL, b], S[PR2, b]
+                    du = ua - S[U, b]
+                    dw = wa - S[W, b]
+                    vdotr = du * dx + dw * dz
+                    rho_sum = rho_a + rho_b
+                    inv_both = 1.0 / ((r2 + eta2) * rho_sum)
+                    inv_r2e = inv_both * rho_sum
+                    # a from b
+                    drho += continuity_term(m_b, grad_f, du, dw, dx, dz)
+                    drho += fourtakas_diffusion(
+                        diffusion_factor(delta_hc, v_b, grad_f, r2, inv_r2e), rho_a, rho_b,
+                        hydrostatic_density_difference(rho_ref, g, b_tait, gamma, dz))
+                    s = momentum_pair(m_b, pr2_a, pr2_b, 0.0, grad_f)
+                    sv = laminar_viscosity_reciprocal(m_b, nu, grad_f, r2, inv_both)
+                    ax += s * dx + sv * du
+                    az += s * dz + sv * dw
+                    # b from a: r, u and the kernel's gradient turn round
+                    acc[b, 0] += continuity_term(m_a, grad_f, -du, -dw, -dx, -dz)
+                    acc[b, 0] += fourtakas_diffusion(
+                        diffusion_factor(delta_hc, v_a, grad_f, r2, inv_r2e), rho_b, rho_a,
+                        hydrostatic_density_difference(rho_ref, g, b_tait, gamma, -dz))
+                    s = momentum_pair(m_a, pr2_b, pr2_a, 0.0, grad_f)
+                    sv = laminar_viscosity_reciprocal(m_a, nu, grad_f, r2, inv_both)
+                    acc[b, 1] -= s * dx + sv * du
+                    acc[b, 2] -= s * dz + sv * dw
+                    v = abs(h * vdotr * inv_r2e)
+                    vsig = max(vsig, v)
+                    acc[b, 3] = max(acc[b, 3], v)
+        acc[a, 0] += drho
+        acc[a, 1] += ax
+        acc[a, 2] += az
+        acc[a, 3] = vsig
 
 
 @parallel
@@ -124,22 +125,34 @@ def fluid_pairs_once(S, n, prm, cstart, acc):
         for k in range(ACC_ROWS):
             acc[i, k] = 0.0
     reach = int(prm[CELL_REACH])
-    ncx = int(prm[NCX])
-    span = 2 * reach + 1
+    ncx, ncz = int(prm[NCX]), int(prm[NCZ])
+    width = max(TILE_COLUMNS, 2 * reach)
+    height = max(TILE_ROWS, reach)
     periodic = prm[PERIOD] > 0.0
     lo = reach if periodic else 0  # the first and last `reach` columns wrap round the seam
     hi = ncx - reach if periodic else ncx
-    whole = max(hi - lo, 0) // span
-    # numba hands each of T threads an equal block of k, k // block = 16 t / T ... : its
-    # bits reversed, thread t takes the columns m = t, t + T, t + 2 T ... (T a power of two
-    # up to 16), so that water in one part of the flume is shared among the threads
-    block = (whole + INTERLEAVE - 1) // INTERLEAVE
-    for colour in range(span):
-        for k in prange(block * INTERLEAVE):
-            m = (k % block) * INTERLEAVE + reversed_nibble(k // block)
-            if m < whole:
-                column_pairs_once(S, prm, cstart, acc, lo + m * span + colour, consts)
-    for ix in range(lo + whole * span, ncx):
-        column_pairs_once(S, prm, cstart, acc, ix, consts)
+    columns = (max(hi - lo, 0) + width - 1) // width
+    bands = (ncz + height - 1) // height
+    for colour in range(4):
+        across = (columns - colour % 2 + 1) // 2
+        up = (bands - colour // 2 + 1) // 2
+        count = across * up
+        # numba hands each of T threads an equal share of k, k // share = 16 t / T ...: its
+        # bits reversed, thread t takes the tiles m = t, t + T, t + 2 T ... (T a power of two
+        # up to 16), so that water in one part of the flume is shared among the threads
+        share = (count + INTERLEAVE - 1) // INTERLEAVE
+        for k in prange(share * INTERLEAVE):
+            m = (k % share) * INTERLEAVE + reversed_nibble(k // share)
+            if m < count:
+                first = lo + (2 * (m % across) + colour % 2) * width
+                last = min(first + width, hi)
+                bottom = (2 * (m // across) + colour // 2) * height
+                for iz in range(bottom, min(bottom + height, ncz)):
+                    for ix in range(first, last):
+                        cell_pairs_once(S, prm, cstart, acc, ix, iz, consts)
+    for ix in range(max(hi, lo), ncx):
+        for iz in range(ncz):
+            cell_pairs_once(S, prm, cstart, acc, ix, iz, consts)
     for ix in range(min(lo, ncx)):
-        column_pairs_once(S, prm, cstart, acc, ix, consts)
+        for iz in range(ncz):
+            cell_pairs_once(S, prm, cstart, acc, ix, iz, consts)
