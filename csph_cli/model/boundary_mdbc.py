@@ -30,11 +30,14 @@ from .params import (
     MDBC_VELOCITY,
     MDBC_VELOCITY_FREE_SLIP,
     MDBC_VELOCITY_ZERO,
+    NCX,
+    NCZ,
     PADDLE_BOUNDARY,
     RHO_REF,
     SIGMA_K,
     H,
 )
+from .sharing import dealt_slice, slice_bounds, slice_count, thread_count
 from .state import FIXED, FLUID, KIND, MASS, NX, NZ, PADDLE, RHO, UV, WD, WV, U, W, X, Z
 from .terms import lennard_jones_factor
 
@@ -58,82 +61,86 @@ def mdbc_density(S, n, prm, cstart):
     paddle = walls or prm[PADDLE_BOUNDARY] > 0.0  # or the paddle alone, beside dynamic walls
     mirrored = int(prm[MDBC_VELOCITY]) != MDBC_VELOCITY_ZERO  # no_slip or free_slip
     free_slip = int(prm[MDBC_VELOCITY]) == MDBC_VELOCITY_FREE_SLIP
-    for a in prange(n):
-        k = S[KIND, a]
-        if not ((k == FIXED and walls) or (k == PADDLE and paddle)):
-            continue
-        nx, nz, d = S[NX, a], S[NZ, a], S[WD, a]
-        xg = wrapped_x(S[X, a] + 2.0 * d * nx, prm)
-        zg = S[Z, a] + 2.0 * d * nz
-        # A (3x3, row-major) and the right-hand side
-        a00 = a01 = a02 = a10 = a11 = a12 = a20 = a21 = a22 = 0.0
-        b0 = b1 = b2 = b3 = 0.0
-        u0 = u1 = u2 = w0 = w1 = w2 = 0.0  # the velocity's right-hand sides (mirrored)
-        ix, iz = cell_coords(xg, zg, prm)
-        for jz in range(iz - reach, iz + reach + 1):
-            for seg in range(segments):
-                if not fluid_segment(seg, prm):  # the fluid's ranges alone
-                    continue
-                first, last, shift = row_segment(cstart, prm, ix, jz, reach, seg)
-                xg_image = xg + shift  # as this range sees it
-                for b in range(first, last):
-                    if S[KIND, b] != FLUID:
+    nb = min(cstart[int(prm[NCX]) * int(prm[NCZ])], n)  # the boundary's slots come first
+    threads = thread_count(prm)
+    for j in prange(slice_count(threads)):  # the walls' work shared (sharing.py)
+        lo_b, hi_b, _, _ = slice_bounds(dealt_slice(j, threads), nb, n, threads)
+        for a in range(lo_b, hi_b):
+            k = S[KIND, a]
+            if not ((k == FIXED and walls) or (k == PADDLE and paddle)):
+                continue
+            nx, nz, d = S[NX, a], S[NZ, a], S[WD, a]
+            xg = wrapped_x(S[X, a] + 2.0 * d * nx, prm)
+            zg = S[Z, a] + 2.0 * d * nz
+            # A (3x3, row-major) and the right-hand side
+            a00 = a01 = a02 = a10 = a11 = a12 = a20 = a21 = a22 = 0.0
+            b0 = b1 = b2 = b3 = 0.0
+            u0 = u1 = u2 = w0 = w1 = w2 = 0.0  # the velocity's right-hand sides (mirrored)
+            ix, iz = cell_coords(xg, zg, prm)
+            for jz in range(iz - reach, iz + reach + 1):
+                for seg in range(segments):
+                    if not fluid_segment(seg, prm):  # the fluid's ranges alone
                         continue
-                    dx = xg_image - S[X, b]
-                    dz = zg - S[Z, b]
-                    r2 = dx * dx + dz * dz
-                    if r2 >= support2:
-                        continue
-                    r = math.sqrt(r2)
-                    q = r / h
-                    v = S[MASS, b] / S[RHO, b]
-                    w = kernel_w(q, sigma, code) * v
-                    f = kernel_grad_factor(q, r, h, sigma, code) * v
-                    gx, gz = f * dx, f * dz  # V_b grad_g W(r_g - r_b)
-                    ex, ez = -dx, -dz  # r_b - r_g
-                    rho_b = S[RHO, b]
-                    a00 += w
-                    a01 += ex * w
-                    a02 += ez * w
-                    a10 += gx
-                    a11 += ex * gx
-                    a12 += ez * gx
-                    a20 += gz
-                    a21 += ex * gz
-                    a22 += ez * gz
-                    b0 += rho_b * w
-                    b1 += rho_b * gx
-                    b2 += rho_b * gz
-                    # b's density carried to a's height: rho_b - (rho^H_b - rho^H_a)
-                    b3 += (rho_b - hydrostatic_density_difference(rho_ref, g, b_tait, gamma,
-                                                                  S[Z, a] - S[Z, b])) * w
-                    if mirrored:
-                        ub, wb = S[U, b], S[W, b]
-                        u0 += ub * w
-                        u1 += ub * gx
-                        u2 += ub * gz
-                        w0 += wb * w
-                        w1 += wb * gx
-                        w2 += wb * gz
-        shepard = b3 / a00 if a00 > 0.0 else rho_ref
-        # never below the atmosphere's: a wall does not pull on the water
-        S[RHO, a] = max(ghost_extrapolation(a00, a01, a02, a10, a11, a12, a20, a21, a22,
-                                            b0, b1, b2, shepard, h, d, nx, nz), rho_ref)
-        if mirrored:
-            # no_slip, v_a = 2 v_wall - v_ghost: the profile through the ghost and the particle
-            # meets the wall's velocity at the face, halfway (d = 0: the ghost's own value);
-            # free_slip: only the normal part is mirrored, so the face carries no shear
-            ug = ghost_extrapolation(a00, a01, a02, a10, a11, a12, a20, a21, a22, u0, u1, u2,
-                                     u0 / a00 if a00 > 0.0 else 0.0, h, 0.0, nx, nz)
-            wg = ghost_extrapolation(a00, a01, a02, a10, a11, a12, a20, a21, a22, w0, w1, w2,
-                                     w0 / a00 if a00 > 0.0 else 0.0, h, 0.0, nx, nz)
-            if free_slip:
-                vn = (ug - S[U, a]) * nx + (wg - S[W, a]) * nz
-                S[UV, a] = ug - 2.0 * vn * nx
-                S[WV, a] = wg - 2.0 * vn * nz
-            else:
-                S[UV, a] = 2.0 * S[U, a] - ug
-                S[WV, a] = 2.0 * S[W, a] - wg
+                    first, last, shift = row_segment(cstart, prm, ix, jz, reach, seg)
+                    xg_image = xg + shift  # as this range sees it
+                    for b in range(first, last):
+                        if S[KIND, b] != FLUID:
+                            continue
+                        dx = xg_image - S[X, b]
+                        dz = zg - S[Z, b]
+                        r2 = dx * dx + dz * dz
+                        if r2 >= support2:
+                            continue
+                        r = math.sqrt(r2)
+                        q = r / h
+                        v = S[MASS, b] / S[RHO, b]
+                        w = kernel_w(q, sigma, code) * v
+                        f = kernel_grad_factor(q, r, h, sigma, code) * v
+                        gx, gz = f * dx, f * dz  # V_b grad_g W(r_g - r_b)
+                        ex, ez = -dx, -dz  # r_b - r_g
+                        rho_b = S[RHO, b]
+                        a00 += w
+                        a01 += ex * w
+                        a02 += ez * w
+                        a10 += gx
+                        a11 += ex * gx
+                        a12 += ez * gx
+                        a20 += gz
+                        a21 += ex * gz
+                        a22 += ez * gz
+                        b0 += rho_b * w
+                        b1 += rho_b * gx
+                        b2 += rho_b * gz
+                        # b's density carried to a's height: rho_b - (rho^H_b - rho^H_a)
+                        b3 += (rho_b - hydrostatic_density_difference(rho_ref, g, b_tait, gamma,
+                                                                      S[Z, a] - S[Z, b])) * w
+                        if mirrored:
+                            ub, wb = S[U, b], S[W, b]
+                            u0 += ub * w
+                            u1 += ub * gx
+                            u2 += ub * gz
+                            w0 += wb * w
+                            w1 += wb * gx
+                            w2 += wb * gz
+            shepard = b3 / a00 if a00 > 0.0 else rho_ref
+            # never below the atmosphere's: a wall does not pull on the water
+            S[RHO, a] = max(ghost_extrapolation(a00, a01, a02, a10, a11, a12, a20, a21, a22,
+                                                b0, b1, b2, shepard, h, d, nx, nz), rho_ref)
+            if mirrored:
+                # no_slip, v_a = 2 v_wall - v_ghost: the profile through the ghost and the particle
+                # meets the wall's velocity at the face, halfway (d = 0: the ghost's own value);
+                # free_slip: only the normal part is mirrored, so the face carries no shear
+                ug = ghost_extrapolation(a00, a01, a02, a10, a11, a12, a20, a21, a22, u0, u1, u2,
+                                         u0 / a00 if a00 > 0.0 else 0.0, h, 0.0, nx, nz)
+                wg = ghost_extrapolation(a00, a01, a02, a10, a11, a12, a20, a21, a22, w0, w1, w2,
+                                         w0 / a00 if a00 > 0.0 else 0.0, h, 0.0, nx, nz)
+                if free_slip:
+                    vn = (ug - S[U, a]) * nx + (wg - S[W, a]) * nz
+                    S[UV, a] = ug - 2.0 * vn * nx
+                    S[WV, a] = wg - 2.0 * vn * nz
+                else:
+                    S[UV, a] = 2.0 * S[U, a] - ug
+                    S[WV, a] = 2.0 * S[W, a] - wg
 
 
 @kernel

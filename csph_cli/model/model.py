@@ -3,6 +3,7 @@
 import math
 from dataclasses import dataclass, field, make_dataclass
 
+import numba
 import numpy as np
 
 from .. import ingredients
@@ -310,6 +311,7 @@ class Model:
 
     def advance(self, t_stop: float, max_steps: int) -> AdvanceResult:
         """Step until t_stop (landing on it exactly) or max_steps; stops early on trouble."""
+        self.prm[pm.THREADS] = numba.get_num_threads()  # how the loops share work (sharing.py)
         if self.physics.paper_loop:
             t, step, taken, status, bad, retired, dt_small, swapped, work, dev = advance(
                 self.S, self.S2, self.prm, self.paddle_state, self.cstart, self._cell_of,

@@ -3,13 +3,15 @@ written from the one evaluation (the root, the kernel's gradient and the product
 acc (DRHO, AX, AZ rows summed, VSIG the largest); rates_modern's gather adds the boundary's
 pairs and finishes.
 
-Each pair is taken by the particle of the lower index. The columns of cells are grouped in
-blocks of at least 2 reach columns, taken in two passes, the even blocks and then the odd, the
-blocks of one pass in parallel: a block's pairs write only into the columns within `reach` of
-it, so no two blocks of a pass write into one particle, and every sum is taken in an order that
-the cells fix, the same whatever the thread count. A block is walked row by row of cells, so
-that the neighbours' rows stay in the core's cache from one cell to the next. Columns whose
-neighbours wrap round a periodic flume's seam are taken after, one by one."""
+Each pair is taken by the particle of the lower index, so a pair's partner lies in its own row
+of cells or the `reach` rows above, within `reach` columns. The cells are grouped in tiles of
+at least 2 reach columns and reach rows, taken in four passes by the tiles' parity across and
+up: no two tiles of a pass write into one particle, so a pass's tiles, cut into one run a
+thread of about equal water, run in parallel, and every sum is taken in an order that the cells
+fix, the same whatever the thread count. A tile
+is walked row by row of cells, so that the neighbours' rows stay in the core's cache from one
+cell to the next. Columns whose neighbours wrap round a periodic flume's seam are taken after,
+one by one."""
 
 import math
 
@@ -33,20 +35,25 @@ from .params import (
     SIGMA_K,
     H,
 )
+from .sharing import thread_count
 from .state import MASS, PR2, RHO, VOL, U, W, X, Z
 from .terms import continuity_term
 from .viscosity import laminar_viscosity_reciprocal, momentum_pair
 
 ACC_ROWS = 4  # acc's columns: drho, ax, az (sums), vsig (the largest), a particle's in a row
-INTERLEAVE = 16  # a pass's blocks dealt round so many ways (reversed_nibble)
 TILE_COLUMNS = 16  # a tile's width in columns of cells, at least 2 reach
 TILE_ROWS = 16  # its height in rows of cells, at least reach
 
 
 @kernel
-def reversed_nibble(v):
-    """v (0-15) with its four bits in reverse order."""
-    return ((v & 1) << 3) | ((v & 2) << 1) | ((v & 4) >> 1) | ((v & 8) >> 3)
+def tile_weight(cstart, ncells, ncx, first, last, bottom, top):
+    """The fluid particles in the cells first .. last - 1 of rows bottom .. top - 1 (a row's
+    cells are consecutive slots)."""
+    w = 0
+    for iz in range(bottom, top):
+        row = ncells + iz * ncx
+        w += cstart[row + last] - cstart[row + first]
+    return w
 
 
 @kernel
@@ -113,6 +120,15 @@ def cell_pairs_once(S, prm, cstart, acc, ix, iz, consts):
         acc[a, 3] = vsig
 
 
+@kernel
+def tile_of(m, across, colour, lo, hi, width, height, ncz):
+    """Tile m of pass `colour` (row by row of tiles): its columns first .. last - 1 and rows
+    bottom .. top - 1 of cells."""
+    first = lo + (2 * (m % across) + colour % 2) * width
+    bottom = (2 * (m // across) + colour // 2) * height
+    return first, min(first + width, hi), bottom, min(bottom + height, ncz)
+
+
 @parallel
 def fluid_pairs_once(S, n, prm, cstart, acc):
     """acc (>= n, ACC_ROWS) from every fluid pair of the state, each taken once (module
@@ -133,23 +149,30 @@ def fluid_pairs_once(S, n, prm, cstart, acc):
     hi = ncx - reach if periodic else ncx
     columns = (max(hi - lo, 0) + width - 1) // width
     bands = (ncz + height - 1) // height
+    ncells = ncx * ncz
+    threads = thread_count(prm)
     for colour in range(4):
         across = (columns - colour % 2 + 1) // 2
         up = (bands - colour // 2 + 1) // 2
-        count = across * up
-        # numba hands each of T threads an equal share of k, k // share = 16 t / T ...: its
-        # bits reversed, thread t takes the tiles m = t, t + T, t + 2 T ... (T a power of two
-        # up to 16), so that water in one part of the flume is shared among the threads
-        share = (count + INTERLEAVE - 1) // INTERLEAVE
-        for k in prange(share * INTERLEAVE):
-            m = (k % share) * INTERLEAVE + reversed_nibble(k // share)
-            if m < count:
-                first = lo + (2 * (m % across) + colour % 2) * width
-                last = min(first + width, hi)
-                bottom = (2 * (m // across) + colour // 2) * height
-                for iz in range(bottom, min(bottom + height, ncz)):
-                    for ix in range(first, last):
-                        cell_pairs_once(S, prm, cstart, acc, ix, iz, consts)
+        total = 0
+        for m in range(across * up):
+            first, last, bottom, top = tile_of(m, across, colour, lo, hi, width, height, ncz)
+            total += tile_weight(cstart, ncells, ncx, first, last, bottom, top)
+        if total == 0:
+            continue
+        # the pass's tiles in order, cut into one run a thread of about equal water (a tile
+        # goes to the run its middle particle falls in), whatever part of the scene holds it
+        for t in prange(threads):
+            before = 0
+            for m in range(across * up):
+                first, last, bottom, top = tile_of(m, across, colour, lo, hi, width, height,
+                                                   ncz)
+                w = tile_weight(cstart, ncells, ncx, first, last, bottom, top)
+                if w > 0 and (threads * (2 * before + w)) // (2 * total) == t:
+                    for iz in range(bottom, top):
+                        for ix in range(first, last):
+                            cell_pairs_once(S, prm, cstart, acc, ix, iz, consts)
+                before += w
     for ix in range(max(hi, lo), ncx):
         for iz in range(ncz):
             cell_pairs_once(S, prm, cstart, acc, ix, iz, consts)

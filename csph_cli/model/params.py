@@ -5,8 +5,10 @@ numba code never sees a Python object. The first indices are the run's own const
 spacing, box, gravity, paddle motion, absorber, damping zone and, periodic in x, the period);
 the rest, and the codes of every choice (BOUNDARY_MDBC, KERNEL_WENDLAND, ...), come from the
 ingredient table (csph_cli/ingredients.py), which says what fills each. All are constants of
-the run but two: the relaxed start sets the damping zone's for its own span, and under
-`forcing` the loop sets GX, the horizontal body force, before each rate evaluation. What
+the run but three: the relaxed start sets the damping zone's for its own span, under `forcing`
+the loop sets GX, the horizontal body force, before each rate evaluation, and THREADS, the
+threads the loops share their work among (sharing.py; 0 counts as 1), is set before each
+advance; no result depends on it. What
 changes from step to step, the active absorber's correction and filter, is the paddle's
 state, an array of its own (paddle_state.py).
 """
@@ -19,7 +21,7 @@ from ..ingredients import choice_codes, parameter_names
  XMIN, ZMIN, NCX, NCZ, XMAX, ZMAX, DT_MIN,
  PAD_TYPE, PAD_X, PAD_HZ, PAD_ARM, PAD_AMP, PAD_OMEGA, PAD_RAMP, PAD_DIR,
  ABS_GAIN, ABS_OFFSET, ABS_DELAY, ABS_COS, ABS_Q, ABS_TAU, ABS_LIMIT, ABS_SWL, ABS_SCAN_FROM,
- DAMP_A, DAMP_B, DAMP_RATE, PERIOD, FORCE_AMP, FORCE_OMEGA) = range(42)
+ DAMP_A, DAMP_B, DAMP_RATE, PERIOD, FORCE_AMP, FORCE_OMEGA, THREADS) = range(43)
 RUN_NAMES = tuple(name for name, value in sorted(
     ((k, v) for k, v in globals().items() if k.isupper() and isinstance(v, int)),
     key=lambda kv: kv[1]))

@@ -47,6 +47,8 @@ from .params import (
     LJ_R0,
     MDBC_VELOCITY,
     MDBC_VELOCITY_ZERO,
+    NCX,
+    NCZ,
     NU,
     PADDLE_BOUNDARY,
     R2_SOFTENING,
@@ -61,6 +63,7 @@ from .params import (
     XSPH,
     H,
 )
+from .sharing import dealt_slice, slice_bounds, slice_count, slice_particle, thread_count
 from .state import (
     AX,
     AZ,
@@ -327,97 +330,102 @@ def gather_rates(S, n, prm, cstart, specialise, pairs, once):
     consts = (h, inv_h, sigma, eta2, support2, delta_hc, rho_ref, g, b_tait, gamma, nu, alpha,
               beta)
     wall_consts = (r0, lj_d, n1, n2, guard_r0, guard2, c_ref, wall_visc)
-    for a in prange(n):
-        kind_a = S[KIND, a]
-        if kind_a == RETIRED:
-            continue
-        xa, za, ua, wa = S[X, a], S[Z, a], S[U, a], S[W, a]
-        rho_a, c_a = S[RHO, a], S[C, a]
-        ix, iz = cell_coords(xa, za, prm)
-        if kind_a != FLUID:
-            # a boundary particle: continuity from the fluid around it (dynamic boundary);
-            # mDBC sets its density from the ghost node instead (boundary_mdbc.py)
-            drho = 0.0
-            if dbc and not mdbc and not (paddle_mdbc and kind_a == PADDLE):
-                for jz in range(iz - reach, iz + reach + 1):
-                    for seg in range(segments):
-                        if not fluid_segment(seg, prm):
-                            continue
-                        first, last, shift = row_segment(cstart, prm, ix, jz, reach, seg)
-                        xa_image = xa + shift  # as this range sees it
-                        for b in range(first, last):
-                            dx = xa_image - S[X, b]
-                            dz = za - S[Z, b]
-                            r2 = dx * dx + dz * dz
-                            if r2 >= support2:
+    nb = min(cstart[int(prm[NCX]) * int(prm[NCZ])], n)  # the boundary's slots come first
+    threads = thread_count(prm)
+    for j in prange(slice_count(threads)):  # the walls' work shared (sharing.py)
+        lo_b, hi_b, lo_f, hi_f = slice_bounds(dealt_slice(j, threads), nb, n, threads)
+        for o in range(hi_b - lo_b + hi_f - lo_f):
+            a = slice_particle(o, lo_b, hi_b, lo_f)
+            kind_a = S[KIND, a]
+            if kind_a == RETIRED:
+                continue
+            xa, za, ua, wa = S[X, a], S[Z, a], S[U, a], S[W, a]
+            rho_a, c_a = S[RHO, a], S[C, a]
+            ix, iz = cell_coords(xa, za, prm)
+            if kind_a != FLUID:
+                # a boundary particle: continuity from the fluid around it (dynamic boundary);
+                # mDBC sets its density from the ghost node instead (boundary_mdbc.py)
+                drho = 0.0
+                if dbc and not mdbc and not (paddle_mdbc and kind_a == PADDLE):
+                    for jz in range(iz - reach, iz + reach + 1):
+                        for seg in range(segments):
+                            if not fluid_segment(seg, prm):
                                 continue
-                            r = math.sqrt(r2)
-                            grad_f = kernel_grad_factor(r / h, r, h, sigma, code)
-                            drho += continuity_term(S[MASS, b], grad_f, ua - S[U, b], wa - S[W, b],
-                                                    dx, dz)
-            S[DRHO, a] = drho
-            continue
-        drho = 0.0
-        ax = 0.0
-        az = 0.0
-        vx = 0.0
-        vz = 0.0
-        vsig = 0.0
-        power = 0.0
-        cgx = 0.0
-        cgz = 0.0
-        divr = 0.0
-        if once:
-            drho, ax, az, vsig = pairs[a, 0], pairs[a, 1], pairs[a, 2], pairs[a, 3]
-        gra_x, gra_z = S[GRX, a], S[GRZ, a]
-        pr2_a = S[PR2, a]
-        txx_a = txz_a = tzz_a = 0.0
-        if sps:  # tau_a / rho_a^2
-            txx_a, txz_a, tzz_a = S[TXX, a] / rho_a, S[TXZ, a] / rho_a, S[TZZ, a] / rho_a
-        pa = (za, ua, wa, rho_a, c_a, pr2_a, gra_x, gra_z, txx_a, txz_a, tzz_a)
-        for jz in range(iz - reach, iz + reach + 1):
-            for seg in range(segments):
-                first, last, shift = row_segment(cstart, prm, ix, jz, reach, seg)
-                xa_image = xa + shift  # as this range sees it
-                if fluid_segment(seg, prm):
-                    if once:  # taken already, each pair once
+                            first, last, shift = row_segment(cstart, prm, ix, jz, reach, seg)
+                            xa_image = xa + shift  # as this range sees it
+                            for b in range(first, last):
+                                dx = xa_image - S[X, b]
+                                dz = za - S[Z, b]
+                                r2 = dx * dx + dz * dz
+                                if r2 >= support2:
+                                    continue
+                                r = math.sqrt(r2)
+                                grad_f = kernel_grad_factor(r / h, r, h, sigma, code)
+                                drho += continuity_term(S[MASS, b], grad_f, ua - S[U, b],
+                                                        wa - S[W, b], dx, dz)
+                S[DRHO, a] = drho
+                continue
+            drho = 0.0
+            ax = 0.0
+            az = 0.0
+            vx = 0.0
+            vz = 0.0
+            vsig = 0.0
+            power = 0.0
+            cgx = 0.0
+            cgz = 0.0
+            divr = 0.0
+            if once:
+                drho, ax, az, vsig = pairs[a, 0], pairs[a, 1], pairs[a, 2], pairs[a, 3]
+            gra_x, gra_z = S[GRX, a], S[GRZ, a]
+            pr2_a = S[PR2, a]
+            txx_a = txz_a = tzz_a = 0.0
+            if sps:  # tau_a / rho_a^2
+                txx_a, txz_a, tzz_a = S[TXX, a] / rho_a, S[TXZ, a] / rho_a, S[TZZ, a] / rho_a
+            pa = (za, ua, wa, rho_a, c_a, pr2_a, gra_x, gra_z, txx_a, txz_a, tzz_a)
+            for jz in range(iz - reach, iz + reach + 1):
+                for seg in range(segments):
+                    first, last, shift = row_segment(cstart, prm, ix, jz, reach, seg)
+                    xa_image = xa + shift  # as this range sees it
+                    if fluid_segment(seg, prm):
+                        if once:  # taken already, each pair once
+                            continue
+                        # fluid neighbours: no test of a neighbour's kind (the cells hold them
+                        # apart); the preset's options as constants, so that its loop carries none
+                        # of the other options' branches
+                        if preset:
+                            drho, ax, az, vx, vz, vsig, cgx, cgz, divr = fluid_pairs(
+                                S, a, first, last, xa_image, pa,
+                                (drho, ax, az, vx, vz, vsig, cgx, cgz, divr),
+                                consts, 1, DIFFUSION_FOURTAKAS, True, False, 0.0, False)
+                        else:
+                            drho, ax, az, vx, vz, vsig, cgx, cgz, divr = fluid_pairs(
+                                S, a, first, last, xa_image, pa,
+                                (drho, ax, az, vx, vz, vsig, cgx, cgz, divr),
+                                consts, code, diffusion, laminar, sps, eps, shifting)
                         continue
-                    # fluid neighbours: no test of a neighbour's kind (the cells hold them
-                    # apart); the preset's options as constants, so that its loop carries none
-                    # of the other options' branches
+                    # boundary neighbours: the wall's model, its guard, the paddle's power
                     if preset:
-                        drho, ax, az, vx, vz, vsig, cgx, cgz, divr = fluid_pairs(
+                        drho, ax, az, vsig, cgx, cgz, divr, power = wall_pairs(
                             S, a, first, last, xa_image, pa,
-                            (drho, ax, az, vx, vz, vsig, cgx, cgz, divr),
-                            consts, 1, DIFFUSION_FOURTAKAS, True, False, 0.0, False)
+                            (drho, ax, az, vsig, cgx, cgz, divr, power), consts, wall_consts,
+                            1, False, True, False, True, True, mirrored, False, False)
                     else:
-                        drho, ax, az, vx, vz, vsig, cgx, cgz, divr = fluid_pairs(
+                        drho, ax, az, vsig, cgx, cgz, divr, power = wall_pairs(
                             S, a, first, last, xa_image, pa,
-                            (drho, ax, az, vx, vz, vsig, cgx, cgz, divr),
-                            consts, code, diffusion, laminar, sps, eps, shifting)
-                    continue
-                # boundary neighbours: the wall's model, its guard, the paddle's power
-                if preset:
-                    drho, ax, az, vsig, cgx, cgz, divr, power = wall_pairs(
-                        S, a, first, last, xa_image, pa,
-                        (drho, ax, az, vsig, cgx, cgz, divr, power), consts, wall_consts,
-                        1, False, True, False, True, True, mirrored, False, False)
-                else:
-                    drho, ax, az, vsig, cgx, cgz, divr, power = wall_pairs(
-                        S, a, first, last, xa_image, pa,
-                        (drho, ax, az, vsig, cgx, cgz, divr, power), consts, wall_consts,
-                        code, lj, mdbc, paddle_mdbc, guard, laminar, mirrored, sps, shifting)
-        ax += gx
-        az += gz
-        S[DRHO, a] = drho
-        S[PADDLE_POWER, a] = S[MASS, a] * power
-        S[AX, a] = ax
-        S[AZ, a] = az
-        S[VX, a] = ua + eps * vx
-        S[VZ, a] = wa + eps * vz
-        S[CGX, a] = cgx
-        S[CGZ, a] = cgz
-        S[DIVR, a] = divr
-        fmag = math.sqrt(ax * ax + az * az)
-        dt_force = math.sqrt(h / fmag) if fmag > 0.0 else math.inf
-        S[DT_BOUND, a] = min(dt_force, h / (c_a + vsig))
+                            (drho, ax, az, vsig, cgx, cgz, divr, power), consts, wall_consts,
+                            code, lj, mdbc, paddle_mdbc, guard, laminar, mirrored, sps, shifting)
+            ax += gx
+            az += gz
+            S[DRHO, a] = drho
+            S[PADDLE_POWER, a] = S[MASS, a] * power
+            S[AX, a] = ax
+            S[AZ, a] = az
+            S[VX, a] = ua + eps * vx
+            S[VZ, a] = wa + eps * vz
+            S[CGX, a] = cgx
+            S[CGZ, a] = cgz
+            S[DIVR, a] = divr
+            fmag = math.sqrt(ax * ax + az * az)
+            dt_force = math.sqrt(h / fmag) if fmag > 0.0 else math.inf
+            S[DT_BOUND, a] = min(dt_force, h / (c_a + vsig))
