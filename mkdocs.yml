@@ -46,3 +46,5 @@ nav:
       - The validations, as measured (2026-12): notes/2026-12-validations.md
       - The slope study, as run (2026-12): notes/2026-12-slopes-study.md
       - The sweep's cluster cost (2026-12-17): notes/2026-12-17-sweep-cluster.md
+      - The surface gauge's amplitude (2026-12-24): notes/2026-12-24-surface-gauge.md
+      - The modern step's speed (2026-12): notes/2026-12-speed.md
