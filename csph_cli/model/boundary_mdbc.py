@@ -15,7 +15,7 @@ sloshing), and one under a film carries the film's pressure plus its own depth b
 
 import math
 
-from .cells import cell_coords, fluid_segment, row_segment, row_segments, wrapped_x
+from .cells import boundary_end, cell_coords, fluid_segment, row_segment, row_segments, wrapped_x
 from .diffusion import hydrostatic_density_difference
 from .jit import kernel, parallel, prange
 from .kernel import kernel_grad_factor, kernel_w
@@ -30,8 +30,6 @@ from .params import (
     MDBC_VELOCITY,
     MDBC_VELOCITY_FREE_SLIP,
     MDBC_VELOCITY_ZERO,
-    NCX,
-    NCZ,
     PADDLE_BOUNDARY,
     RHO_REF,
     SIGMA_K,
@@ -61,7 +59,7 @@ def mdbc_density(S, n, prm, cstart):
     paddle = walls or prm[PADDLE_BOUNDARY] > 0.0  # or the paddle alone, beside dynamic walls
     mirrored = int(prm[MDBC_VELOCITY]) != MDBC_VELOCITY_ZERO  # no_slip or free_slip
     free_slip = int(prm[MDBC_VELOCITY]) == MDBC_VELOCITY_FREE_SLIP
-    nb = min(cstart[int(prm[NCX]) * int(prm[NCZ])], n)  # the boundary's slots come first
+    nb = boundary_end(cstart, prm, n)
     threads = thread_count(prm)
     for j in prange(slice_count(threads)):  # the walls' work shared (sharing.py)
         lo_b, hi_b, _, _ = slice_bounds(dealt_slice(j, threads), nb, n, threads)

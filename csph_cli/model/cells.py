@@ -59,6 +59,12 @@ def row_segment(cstart, prm, ix, jz, reach, seg):
 
 
 @kernel
+def boundary_end(cstart, prm, n):
+    """Where the boundary's slots end and the fluid's begin (bin_particles sorts by kind)."""
+    return min(cstart[int(prm[NCX]) * int(prm[NCZ])], n)
+
+
+@kernel
 def fluid_segment(seg, prm):
     """Whether range `seg` of a row holds fluid particles (else boundary ones)."""
     return seg >= kind_segments(prm)

@@ -34,14 +34,19 @@ def tait_sound_speed(rho, rho_ref, c_ref, gamma):
 
 
 @kernel
+def tait_state(rho, rho_ref, b, gamma, c_ref):
+    """Eq. (9)'s pressure and its sound speed from one density, the powers taken once."""
+    x_gamma, x_half = tait_powers(rho / rho_ref, gamma)
+    return b * (x_gamma - 1.0), c_ref * x_half
+
+
+@kernel
 def state_from_density(S, i, rho_ref, b, gamma, c_ref):
     """Particle i's pressure (eq. 9), sound speed, p / rho^2 and volume m / rho from its density:
     what the modern gather reads per neighbour (a division per particle, not per pair)."""
     rho = S[RHO, i]
-    x_gamma, x_half = tait_powers(rho / rho_ref, gamma)
-    p = b * (x_gamma - 1.0)
+    p, S[C, i] = tait_state(rho, rho_ref, b, gamma, c_ref)
     S[P, i] = p
-    S[C, i] = c_ref * x_half
     S[PR2, i] = p / (rho * rho)
     S[VOL, i] = S[MASS, i] / rho
 
@@ -57,9 +62,7 @@ def equation_of_state(S, n, prm):
     rho_ref, b, gamma, c_ref = prm[RHO_REF], prm[B_TAIT], prm[GAMMA], prm[C_REF]
     for i in prange(n):
         if S[KIND, i] == FLUID:
-            x_gamma, x_half = tait_powers(S[RHO, i] / rho_ref, gamma)
-            S[P, i] = b * (x_gamma - 1.0)
-            S[C, i] = c_ref * x_half
+            S[P, i], S[C, i] = tait_state(S[RHO, i], rho_ref, b, gamma, c_ref)
 
 
 

@@ -12,7 +12,7 @@ import math
 import numpy as np
 
 from .boundary_mdbc import contact_guard_factor, pressure_term_against_mdbc
-from .cells import cell_coords, fluid_segment, row_segment, row_segments
+from .cells import boundary_end, cell_coords, fluid_segment, row_segment, row_segments
 from .diffusion import (
     antuono_diffusion,
     diffusion_factor,
@@ -47,8 +47,6 @@ from .params import (
     LJ_R0,
     MDBC_VELOCITY,
     MDBC_VELOCITY_ZERO,
-    NCX,
-    NCZ,
     NU,
     PADDLE_BOUNDARY,
     R2_SOFTENING,
@@ -330,7 +328,7 @@ def gather_rates(S, n, prm, cstart, specialise, pairs, once):
     consts = (h, inv_h, sigma, eta2, support2, delta_hc, rho_ref, g, b_tait, gamma, nu, alpha,
               beta)
     wall_consts = (r0, lj_d, n1, n2, guard_r0, guard2, c_ref, wall_visc)
-    nb = min(cstart[int(prm[NCX]) * int(prm[NCZ])], n)  # the boundary's slots come first
+    nb = boundary_end(cstart, prm, n)
     threads = thread_count(prm)
     for j in prange(slice_count(threads)):  # the walls' work shared (sharing.py)
         lo_b, hi_b, lo_f, hi_f = slice_bounds(dealt_slice(j, threads), nb, n, threads)
