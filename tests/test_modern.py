@@ -13,7 +13,7 @@ import pytest
 from csph_cli.case import case_from_dict
 from csph_cli.model import params as pm
 from csph_cli.model import state as st
-from csph_cli.model.boundary_mdbc import mdbc_density
+from csph_cli.model.boundary_mdbc import WET_MIN, mdbc_density
 from csph_cli.model.casualties import casualty_buffer, retire_out_of_range
 from csph_cli.model.diffusion import renormalised_density_gradient
 from csph_cli.model.energy import energies
@@ -344,6 +344,50 @@ def test_water_in_tension_behind_an_mdbc_wall_is_not_pulled_onto_it(behind):
         assert az1 < az0  # pulled towards the bed
     _, az2, p2 = accel(1.01 * rho0)
     assert p2 > 1e3 and (az2 < az0 if behind else az2 > az0)  # pushed off the bed
+
+
+@pytest.mark.parametrize("rows", [1, 3])
+def test_a_sheet_in_tension_is_held_to_an_mdbc_bed_as_far_as_it_wets_it(rows):
+    """A sheet of water in tension on an mDBC bed (the bed's particles at rho0): one row thick,
+    the bed's ghosts see less than WET_MIN of water, and the bed takes a part in the sheet's
+    pressure term between a dry and a fully wet bed's, as far as they are wet; three rows
+    thick, the ghosts are in the water and the bed pulls on the sheet in full, as the water
+    beyond it would (a run-up jet stays on its wall). A fully dry bed takes no part: the
+    one-row sheet falls at g."""
+    _, m = tank(boundary="mdbc")
+    S, rho0, dx = m.S, m.physics.rho_ref, m.physics.spacing
+    fl = S[st.KIND] == st.FLUID
+    sheet = fl & (S[st.Z] < rows * dx) & (S[st.X] > 0.2) & (S[st.X] < 0.8)
+    S[st.KIND, fl & ~sheet] = st.RETIRED
+    m.sort()
+    S = m.S
+    S[st.RHO, S[st.KIND] == st.FLUID] = 0.99 * rho0
+    mdbc_density(S, m.n, m.prm, m.cstart)
+    equation_of_state_all(S, m.n, m.prm)
+    mid = (S[st.X] > 0.4) & (S[st.X] < 0.6)
+    bottom = (S[st.KIND] == st.FLUID) & (S[st.Z] < dx) & mid
+    bed = (S[st.KIND] == st.FIXED) & (S[st.Z] < 0) & (S[st.Z] > -dx) & mid
+    walls = S[st.KIND] == st.FIXED
+    wet = S[st.WET, bed].copy()
+    assert np.all(S[st.P, bed] == 0.0)
+
+    def az_bottom(wetness=None):
+        if wetness is not None:
+            S[st.WET, walls] = wetness
+        compute_rates_modern(S, m.n, m.prm, m.cstart)
+        return S[st.AZ, bottom].copy()
+
+    held = az_bottom()
+    full, dry = az_bottom(1.0), az_bottom(0.0)
+    # its own tension pulls the sheet's bottom row up; the bed's part pulls it back down
+    assert np.all(full < dry - 1.0)
+    if rows == 1:
+        assert np.all(wet < WET_MIN)
+        assert np.allclose(dry, -9.81, rtol=1e-12)  # the row's own pairs are level
+        assert np.all((full < held - 1.0) & (held < dry - 1.0)), (full, held, dry)
+    else:
+        assert np.all(wet > WET_MIN)
+        assert np.allclose(held, full, rtol=1e-3), (held, full)
 
 
 def test_mdbc_does_not_amplify_noise_under_a_thin_film():

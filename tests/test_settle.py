@@ -32,14 +32,16 @@ def swing_after_1s(path, dx):
     return float(np.ptp(eta[t >= 1.0])) / dx
 
 
-def test_a_settled_start_holds_the_surface_of_a_still_tank(tmp_path):
-    """The mDBC walls' start sets the surface swinging (about a quarter spacing after 1 s);
-    a second's relaxed start first leaves it within a tenth."""
+def test_a_still_tank_s_surface_holds_from_the_start_and_from_a_settled_one(tmp_path):
+    """mDBC walls' particles above the water take part in its pressure term only as far as
+    their ghosts are wet, so the top corners are not driven off the walls and the surface
+    stays within a tenth of a spacing after the first second; so does a second's relaxed
+    start."""
     dx = 0.04
     run_case(still_tank(tmp_path / "raw", dx=dx), progress=False)
     run_case(still_tank(tmp_path / "settled", {"time": 1.0}, dx=dx), progress=False)
     raw, settled = swing_after_1s(tmp_path / "raw", dx), swing_after_1s(tmp_path / "settled", dx)
-    assert settled < 0.1 and settled < 0.5 * raw, (raw, settled)
+    assert raw < 0.1 and settled < 0.1, (raw, settled)
 
 
 def test_settle_leaves_the_clock_the_paddle_and_the_damping_as_the_case_has_them():

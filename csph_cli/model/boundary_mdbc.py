@@ -11,7 +11,9 @@ hydrostatically to the boundary particle's own height, and never below rho0. So 
 particle above the water, whose ghost reaches only the water below it, stays at the
 atmosphere's pressure instead of taking that water's (a plain Shepard average gave the dry
 top of a still tank's side wall 0.3-0.4 kPa, which pushed the water off it and set the tank
-sloshing), and one under a film carries the film's pressure plus its own depth below it."""
+sloshing), and one under a film carries the film's pressure plus its own depth below it. Such
+a particle, its ghost out of the water, takes part in the water's pressure term only as far as
+its ghost is wet (pressure_terms_against_mdbc)."""
 
 import math
 
@@ -36,11 +38,15 @@ from .params import (
     H,
 )
 from .sharing import dealt_slice, slice_bounds, slice_count, thread_count
-from .state import FIXED, FLUID, KIND, MASS, NX, NZ, PADDLE, RHO, UV, WD, WV, U, W, X, Z
+from .state import FIXED, FLUID, KIND, MASS, NX, NZ, PADDLE, RHO, UV, WD, WET, WV, U, W, X, Z
 from .terms import lennard_jones_factor
 
 DET_MIN = 1e-3  # below it the corrected system is ill-posed (too few fluid neighbours)
 COND_MAX = 50.0  # above it (length-free infinity-norm condition number) the gradient is not trusted
+# an mDBC particle at the atmosphere's pressure takes part in the water's pressure term in
+# proportion to its ghost's kernel sum of water up to this, in full above it: the sum is about
+# 0.5-0.7 at the top row's height, 0.2-0.3 one row above and under 0.1 two rows above
+WET_MIN = 0.5
 
 
 @parallel
@@ -120,6 +126,7 @@ def mdbc_density(S, n, prm, cstart):
                             w0 += wb * w
                             w1 += wb * gx
                             w2 += wb * gz
+            S[WET, a] = a00
             shepard = b3 / a00 if a00 > 0.0 else rho_ref
             # never below the atmosphere's: a wall does not pull on the water
             S[RHO, a] = max(ghost_extrapolation(a00, a01, a02, a10, a11, a12, a20, a21, a22,
@@ -212,11 +219,20 @@ def contact_damping_factor(r2, vdotr, r0, c0):
 
 
 @kernel
-def pressure_term_against_mdbc(pr2_a, dx, dz, nx, nz):
-    """A fluid particle's p / rho^2 in its pair with an mDBC particle: as it is in front of the
-    particle; behind it (on its solid side, r_ab . n_b < 0: overtopped water falling past a
-    wall's back), where the particle's pressure, the water's in front of it, means nothing, at
-    most 0, so the water's own tension does not hold it to the wall's back."""
+def pressure_terms_against_mdbc(pr2_a, pr2_b, wet_b, dx, dz, nx, nz):
+    """The fluid particle's and the mDBC particle's p / rho^2 in their pair. Behind the
+    particle (on its solid side, r_ab . n_b < 0: overtopped water falling past a wall's back),
+    where its pressure, the water's in front of it, means nothing, the water's share is at
+    most 0, so its own tension does not hold it to the wall's back. A particle at rho0 whose
+    ghost sees less than WET_MIN of water is the wall above the water, partly dry: both shares
+    scaled by its wetness, so that it pushes the water off itself only as far as it is wet (the
+    water's share p_a / rho_a^2 pushes it away from every neighbour present, and the dry wall
+    pushed a still tank's top corners off its walls, where the air elsewhere beyond the surface
+    pushes nothing, and set the tank sloshing). At rho0 with its
+    ghost in water it is the wall under water in tension, and keeps its part."""
     if dx * nx + dz * nz < 0.0:
-        return max(pr2_a, 0.0)
-    return pr2_a
+        pr2_a = max(pr2_a, 0.0)
+    if pr2_b <= 0.0 and wet_b < WET_MIN:
+        share = wet_b / WET_MIN
+        return share * pr2_a, share * pr2_b
+    return pr2_a, pr2_b

@@ -5,7 +5,7 @@ where a case has such a gauge."""
 
 import math
 
-from .boundary_mdbc import contact_guard_factor, pressure_term_against_mdbc
+from .boundary_mdbc import contact_guard_factor, pressure_terms_against_mdbc
 from .cells import cell_coords, fluid_segment, row_segment, row_segments
 from .jit import parallel, prange
 from .kernel import kernel_grad_factor
@@ -49,6 +49,7 @@ from .state import (
     TXZ,
     TZZ,
     UV,
+    WET,
     WV,
     C,
     P,
@@ -132,11 +133,12 @@ def boundary_reactions(S, n, prm, cstart, wanted, out):
                     du = S[U, a] - ub
                     dw = S[W, a] - wb
                     inv_r2e = 1.0 / (r2 + eta2)
-                    pr2_a = S[P, a] / (rho_a * rho_a)
+                    pr2_a, pr2_bb = S[P, a] / (rho_a * rho_a), pr2_b
                     if mdbc_b:  # as the fluid's gather
-                        pr2_a = pressure_term_against_mdbc(pr2_a, dx, dz, S[NX, b], S[NZ, b])
+                        pr2_a, pr2_bb = pressure_terms_against_mdbc(pr2_a, pr2_b, S[WET, b], dx,
+                                                                    dz, S[NX, b], S[NZ, b])
                     if laminar:
-                        s = momentum_pair(S[MASS, b], pr2_a, pr2_b, 0.0, grad_f)
+                        s = momentum_pair(S[MASS, b], pr2_a, pr2_bb, 0.0, grad_f)
                         sv = laminar_viscosity(S[MASS, b], nu, rho_a, rho_b, grad_f, r2, inv_r2e)
                         if mirrored and mdbc_b:  # as the fluid's gather
                             du, dw = S[U, a] - S[UV, b], S[W, a] - S[WV, b]
@@ -151,7 +153,7 @@ def boundary_reactions(S, n, prm, cstart, wanted, out):
                         pi_ab = wall_visc * artificial_viscosity_pair(
                             du * dx + dw * dz, inv_r2e, h, rho_a, rho_b, S[C, a], S[C, b], alpha,
                             beta)
-                        s = momentum_pair(S[MASS, b], pr2_a, pr2_b, pi_ab, grad_f)
+                        s = momentum_pair(S[MASS, b], pr2_a, pr2_bb, pi_ab, grad_f)
                         fx -= m_a * s * dx
                         fz -= m_a * s * dz
         out[0, ib] = fx

@@ -11,7 +11,7 @@ import math
 
 import numpy as np
 
-from .boundary_mdbc import contact_guard_factor, pressure_term_against_mdbc
+from .boundary_mdbc import contact_guard_factor, pressure_terms_against_mdbc
 from .cells import boundary_end, cell_coords, fluid_segment, row_segment, row_segments
 from .diffusion import (
     antuono_diffusion,
@@ -89,6 +89,7 @@ from .state import (
     VOL,
     VX,
     VZ,
+    WET,
     WV,
     C,
     U,
@@ -207,9 +208,10 @@ def wall_pairs(S, a, first, last, xa_image, pa, acc, consts, wall_consts, code, 
                 power += f * (dx * S[U, b] + dz * S[W, b])
             continue
         mdbc_b = mdbc or (paddle_mdbc and kind_b == PADDLE)
-        pr2_ab = pr2_a
+        pr2_ab, pr2_b = pr2_a, S[PR2, b]
         if mdbc_b:
-            pr2_ab = pressure_term_against_mdbc(pr2_a, dx, dz, S[NX, b], S[NZ, b])
+            pr2_ab, pr2_b = pressure_terms_against_mdbc(pr2_a, pr2_b, S[WET, b], dx, dz,
+                                                        S[NX, b], S[NZ, b])
         if guard and mdbc_b and r2 < guard2:
             f = contact_guard_factor(r2, (ua - S[U, b]) * dx + (wa - S[W, b]) * dz,
                                      guard_r0, lj_d, n1, n2, c_ref)
@@ -226,7 +228,7 @@ def wall_pairs(S, a, first, last, xa_image, pa, acc, consts, wall_consts, code, 
         inv_r2e = 1.0 / (r2 + eta2)
         drho += continuity_term(m_b, grad_f, du, dw, dx, dz)
         if laminar:
-            s = momentum_pair(m_b, pr2_ab, S[PR2, b], 0.0, grad_f)
+            s = momentum_pair(m_b, pr2_ab, pr2_b, 0.0, grad_f)
             sv = laminar_viscosity(m_b, nu, rho_a, rho_b, grad_f, r2, inv_r2e)
             if mirrored and mdbc_b:  # the wall's mirrored velocity (mdbc_density)
                 fx = s * dx + sv * (ua - S[UV, b])
@@ -242,7 +244,7 @@ def wall_pairs(S, a, first, last, xa_image, pa, acc, consts, wall_consts, code, 
         else:
             pi_ab = wall_visc * artificial_viscosity_pair(
                 vdotr, inv_r2e, h, rho_a, rho_b, c_a, S[C, b], alpha, beta)
-            s = momentum_pair(m_b, pr2_ab, S[PR2, b], pi_ab, grad_f)
+            s = momentum_pair(m_b, pr2_ab, pr2_b, pi_ab, grad_f)
             fx = s * dx
             fz = s * dz
         ax += fx

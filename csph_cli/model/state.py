@@ -36,7 +36,10 @@ GRX, GRZ, CGX, CGZ, DIVR = range(31, 36)
 UV, WV = range(36, 38)
 # the sub-particle-scale stress over the density, tau / rho (xx, xz, zz), of `laminar_sps`
 TXX, TXZ, TZZ = range(38, 41)
-NFIELDS = 41
+# an mDBC particle's wetness: the water's kernel sum at its ghost node (mdbc_density), about
+# 1/2 where the ghost stands at the water's surface
+WET = 41
+NFIELDS = 42
 
 
 def new_state(n: int) -> np.ndarray:
