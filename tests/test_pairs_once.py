@@ -2,7 +2,6 @@
 gather that takes each pair from both sides, to round-off, and the same to the bit on one
 thread and on two."""
 
-import math
 
 import numba
 import numpy as np
@@ -24,9 +23,7 @@ ROWS = (st.DRHO, st.AX, st.AZ, st.DT_BOUND, st.PADDLE_POWER)
 
 def _moving_state(size=3000, steps=30):
     # the bench's dam break, the preset: 86 x 75 cells, its water in tiles of all four colours
-    model = bench.build(size)
-    model.advance(math.inf, steps)
-    prepare_rates(model.S, model.n, model.prm, model.cstart)
+    model = bench.settled_model(size, steps)
     assert preset_options(model.prm)  # the path under test, not the gather's fallback
     return model
 

@@ -8,6 +8,7 @@ timed on its own; "other" is what the fused loop spends beyond their sum.
 
 import json
 import math
+import statistics
 import subprocess
 import sys
 import time
@@ -104,6 +105,30 @@ def dambreak_case(n_particles: int, scheme: str = "modern") -> dict:
 def build(n_particles: int, scheme: str = "modern"):
     case = case_from_dict(dambreak_case(n_particles, scheme), source="bench")
     return build_model(case, build_scene(case))
+
+
+def settled_model(n_particles: int, steps: int = 20):
+    """The bench's dam break after `steps` steps, with what the modern gather reads prepared:
+    the state the A/B scripts of docs/scripts time their kernels on."""
+    model = build(n_particles)
+    model.advance(math.inf, steps)
+    prepare_rates(model.S, model.n, model.prm, model.cstart)
+    return model
+
+
+def alternated_medians(runs: dict, reps: int) -> dict:
+    """Median seconds of each callable in `runs` (name -> callable), each called once first so
+    that it is compiled and warm, then over `reps` rounds in turn, the order reversed every
+    other round so that a drift of the machine falls on all alike."""
+    for f in runs.values():
+        f()
+    times = {name: [] for name in runs}
+    for i in range(reps):
+        for name in (list(runs) if i % 2 else list(runs)[::-1]):
+            t0 = time.perf_counter()
+            runs[name]()
+            times[name].append(time.perf_counter() - t0)
+    return {name: statistics.median(t) for name, t in times.items()}
 
 
 def phase_split(model, steps: int) -> dict:

@@ -8,20 +8,16 @@ passes). Each variant is the module's source with its imports made absolute and,
 TILE_COLUMNS and TILE_ROWS made arguments, compiled from a temporary folder.
 """
 import importlib.util
-import math
 import re
-import statistics
 import subprocess
 import sys
 import tempfile
-import time
 from pathlib import Path
 
 import numba
 import numpy as np
 
 from csph_cli.model import params as pm
-from csph_cli.model.loop_modern import prepare_rates
 from csph_cli.model.pairs_once import ACC_ROWS
 from csph_cli.workflows import bench
 
@@ -57,27 +53,19 @@ def main(threads: int, base: str, tiles: list) -> None:
 
 def one_size(size: int, threads: int, base: str, tiles: list, tiled, before) -> None:
     reps = 20 if size < 50000 else 8
-    model = bench.build(size)
-    model.advance(math.inf, 20)
+    model = bench.settled_model(size)
     S, prm, cstart, n = model.S, model.prm, model.cstart, model.n
-    prepare_rates(S, n, prm, cstart)
     acc = np.zeros((n, ACC_ROWS))
     runs = {base: lambda: before.fluid_pairs_once(S, n, prm, cstart, acc)}
     for c, r in tiles:
         runs[f"{c}x{r}"] = (lambda c=c, r=r: tiled.fluid_pairs_once(S, n, prm, cstart, acc, c,
                                                                     r))
-    for f in runs.values():  # compiled and warm
-        f()
-    times = {k: [] for k in runs}
-    for i in range(reps):
-        for k in (list(runs) if i % 2 else list(runs)[::-1]):
-            t0 = time.perf_counter()
-            runs[k]()
-            times[k].append(time.perf_counter() - t0)
-    ref = statistics.median(times[base])
+    medians = bench.alternated_medians(runs, reps)
+    ref = medians[base]
     cells = f"{int(prm[pm.NCX])} x {int(prm[pm.NCZ])} cells"
-    ratios = "  ".join(f"{k} {ref / statistics.median(times[k]):.3f}x" for k in runs if k != base)
+    ratios = "  ".join(f"{k} {ref / medians[k]:.3f}x" for k in runs if k != base)
     print(f"threads {threads}, {n} particles, {cells}: {base} {ref * 1e3:.2f} ms; {ratios}")
+
 
 if __name__ == "__main__":
     sizes = sys.argv[3] if len(sys.argv) > 3 else "4x1000,8x8,16x16,32x32"
