@@ -178,6 +178,32 @@ def test_a_wall_gauge_that_cannot_be_read_is_one_clear_line(gauge, key, what):
     assert msg.startswith(key) and what in msg and "\n" not in msg, msg
 
 
+@pytest.mark.parametrize("breakwater", [None, {"toe_x": 2.0, "slope": "2:1", "crest_z": 0.5}])
+def test_the_parts_share_each_boundary_particle_s_load_once(breakwater):
+    """Over the parts that make up the scene, each fixed particle's force is counted once (the
+    shares add to the identity); a corner block's particles, behind a side wall and the bed,
+    give the wall their horizontal load and the bed their vertical."""
+    walls = [[0.0, 0.6], [0.0, 0.0], [3.0, 0.0], [3.0, 0.6]]
+    parts = ["walls.0.0", "walls.0.1", "walls.0.2"] + (["breakwater"] if breakwater else [])
+    geometry = {"walls": [walls]} | ({"breakwater": breakwater} if breakwater else {})
+    case = case_from_dict({
+        "name": "s", "fluid": {"spacing": 0.05, "depth": 0.3}, "geometry": geometry,
+        "time": {"end": 0.1}, "gauges": {"every": 0.01, "points": [
+            {"name": f"g{k}", "kind": "force", "part": part} for k, part in enumerate(parts)]}})
+    scene = build_scene(case)
+    total = np.zeros((scene.fixed.shape[0], 2, 2))
+    for g in scene.wall_gauges:
+        total[g.rows] += g.shares if g.shares is not None else np.eye(2)
+    assert np.allclose(total, np.eye(2))
+    left, bed = scene.wall_gauges[0], scene.wall_gauges[1]
+    block = np.flatnonzero((scene.fixed[:, 0] < 0.0) & (scene.fixed[:, 1] < 0.0))
+    assert block.size == case.sph.boundary_layers ** 2
+    for g, own in ((left, [[1.0, 0.0], [0.0, 0.0]]), (bed, [[0.0, 0.0], [0.0, 1.0]])):
+        at = np.searchsorted(g.rows, block)
+        assert np.array_equal(g.rows[at], block)
+        assert np.allclose(g.shares[at], own)
+
+
 def test_a_scene_without_wall_gauges_resolves_none():
     scene = build_scene(tank(gauges=[{"name": "e", "kind": "surface", "x": 0.5}]))
     assert scene.wall_gauges == []
@@ -354,3 +380,26 @@ def test_a_paddles_mean_power_is_fitted_beside_its_harmonics():
     power = 0.76 + 23.4 * np.sin(omega * t + 0.3) + 0.7 * np.cos(2 * omega * t - 1.0)
     assert harmonics_fit(t, power, omega, 3)[0][0] == pytest.approx(0.76, rel=1e-9)
     assert abs(np.mean(power) / 0.76 - 1) > 0.05
+
+
+def test_the_held_column_s_thrust_is_the_weight_above_integrated_over_the_depth():
+    """`csph validate loads` sets its side-wall force beside the thrust of the water the scene
+    holds: the column laid at eq. (9)'s density under rho0 g (d - z), whose pressure at depth D
+    is the weight above it; rho0 g d^2 / 2 in the incompressible limit, about g d / (3 c^2)
+    above it otherwise."""
+    from csph_cli.model.eos import tait_density
+    from csph_cli.workflows.validate.loads import held_column_thrust
+
+    rho0, g, d, gamma = 1000.0, 9.81, 0.4, 7.0
+    c = 12.0 * math.sqrt(g * d)
+    b = rho0 * c * c / gamma
+    depth = np.linspace(0.0, d, 20001)
+    rho = tait_density(rho0 * g * depth, rho0, b, gamma)
+    weight_above = g * np.concatenate([[0.0], np.cumsum(0.5 * (rho[1:] + rho[:-1])
+                                                        * np.diff(depth))])
+    thrust = np.sum(0.5 * (weight_above[1:] + weight_above[:-1]) * np.diff(depth))
+    assert held_column_thrust(d, rho0, g, b, gamma) == pytest.approx(thrust, rel=1e-7)
+    excess = held_column_thrust(d, rho0, g, b, gamma) / (rho0 * g * d * d / 2) - 1.0
+    assert excess == pytest.approx(g * d / (3 * c * c), rel=0.02)
+    assert held_column_thrust(d, rho0, g, b * 1e4, gamma) == pytest.approx(
+        rho0 * g * d * d / 2, rel=1e-6)

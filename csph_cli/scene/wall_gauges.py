@@ -3,10 +3,11 @@
 Parts: `paddle`; `breakwater` (its face and crest); `walls.N`, the N-th polyline of
 geometry.walls (from 0); `walls.N.M`, its M-th segment. A fixed boundary particle belongs to
 the line it lies straight behind, nearest by distance to the line's extension among those it
-is behind (the rows behind a face belong to that face). A particle of a corner's block, as far
-behind two lines, carries the load of both: its force is split into its components along the
-two faces' normals, each face taking its own (a bed takes the vertical push of the water in a
-corner, a side wall the horizontal). A wall-pressure gauge is
+is behind (the rows behind a face belong to that face). A particle of a corner's block, behind
+two lines within the boundary's depth of each, carries the load of both: the kernel reaches it
+across either face, so its force is split into its components along the two faces' normals,
+each face taking its own (a bed takes the vertical push of the water in a corner, a side wall
+the horizontal, the thrust at the wall's foot included). A wall-pressure gauge is
 snapped to the nearest fixed line and reads the particles of that line whose foot on it lies
 within half its diameter of the gauge's foot: the normal force on them over the width their
 first row stands for (a transducer's face).
@@ -73,6 +74,28 @@ def nearest_lines(points: np.ndarray, segments: np.ndarray, normals: np.ndarray,
     return np.isfinite(best) & (d <= best + 1e-9 * max(reach, 1e-12))
 
 
+def load_lines(points: np.ndarray, segments: np.ndarray, normals: np.ndarray,
+               reach: float) -> np.ndarray:
+    """(n_points, n_segments): the lines whose load each point carries. A point of a corner's
+    block, behind two lines that are not parallel and within reach of both (straight behind
+    each, over the segment lengthened by reach), carries both: the water presses on it across
+    either face. Any other point carries the line it lies nearest behind (nearest_lines)."""
+    near = nearest_lines(points, segments, normals, reach)
+    behind = np.zeros_like(near)
+    for i, (x1, z1, x2, z2) in enumerate(segments):
+        length = np.hypot(x2 - x1, z2 - z1)
+        tx, tz = (x2 - x1) / length, (z2 - z1) / length
+        along = (points[:, 0] - x1) * tx + (points[:, 1] - z1) * tz
+        depth = -((points[:, 0] - x1) * normals[i, 0] + (points[:, 1] - z1) * normals[i, 1])
+        behind[:, i] = ((along >= -reach) & (along <= length + reach)
+                        & (depth > 0.0) & (depth <= reach))
+    for p in np.flatnonzero(behind.sum(axis=1) == 2):
+        i, j = np.flatnonzero(behind[p])
+        if abs(normals[i, 0] * normals[j, 1] - normals[i, 1] * normals[j, 0]) > 1e-6:
+            near[p] = behind[p]
+    return near
+
+
 def part_shares(near: np.ndarray, normals: np.ndarray, lines: list[int]) -> np.ndarray:
     """(n_points, 2, 2) the matrix that takes a point's force to the share of it on these
     lines: the identity where all its nearest lines are among them, zero where none is, and
@@ -108,6 +131,7 @@ def resolve_wall_gauges(case, scene, error) -> list[WallGauge]:
     normals = (segment_normals(scene.segments)
                * fluid_side(scene.segments, fluid, scene.spacing)[:, None])
     near = nearest_lines(scene.fixed, scene.segments, normals, reach)
+    carried = load_lines(scene.fixed, scene.segments, normals, reach)
     n_fixed = scene.fixed.shape[0]
     out = []
     for k, g in enumerate(case.gauges.points):
@@ -125,9 +149,9 @@ def resolve_wall_gauges(case, scene, error) -> list[WallGauge]:
                 allowed = sorted(parts) + (["paddle"] if scene.paddle.shape[0] else [])
                 error(f"{key}.part", f"{g.part!r} is no part of this case; allowed: "
                       + ", ".join(allowed))
-            rows = np.flatnonzero(near[:, parts[g.part]].any(axis=1))
+            rows = np.flatnonzero(carried[:, parts[g.part]].any(axis=1))
             out.append(WallGauge(g.name, g.kind, rows, about=about,
-                                 shares=part_shares(near[rows], normals, parts[g.part])))
+                                 shares=part_shares(carried[rows], normals, parts[g.part])))
         elif g.kind == "wall_pressure":
             alone = near & (near.sum(axis=1, keepdims=True) == 1)
             out.append(_pressure_gauge(g, key, scene, alone, normals, error))

@@ -6,8 +6,10 @@ the same tank with a 2:1 face standing in its right half. Measured after the wat
   water must stay still; goal below 0.5 mm/s);
 - the still level at mid-tank against `depth` (goal within 0.1 dx);
 - the horizontal force on each side wall against rho g d^2 / 2, the vertical force on the bed
-  against the water's weight, the moment on the left wall about its foot against rho g d^3 / 6
-  (force gauges, goal within 0.5 %);
+  against rho g d times the tank's length, the moment on the left wall about its foot against
+  rho g d^3 / 6 (force gauges, goal within 0.5 %); beside them the side wall's force and the
+  bed's against the water the scene holds (laid at eq. (9)'s hydrostatic density, a weakly
+  compressible column weighs g d / (2 c^2) more than rho g d: 0.35 % at the preset's c);
 - the pressure on a side wall (wall_pressure gauges) and in the water above the bed at 0.5, 1,
   2 and 3 h (point pressure gauges) against rho g (d - z) (goal within 0.5 %).
 And two wave flumes, a flap and a piston making the breakwater study's period in its depth
@@ -28,7 +30,7 @@ import xarray as xr
 
 from ...case import case_from_dict
 from ...case import reference as ref
-from ...model.state import FLUID, KIND, U, W, X, Z
+from ...model.state import FLUID, KIND, MASS, U, W, X, Z
 from ...output import write_json, write_text
 from ...output.report import markdown_table, text_table
 from ...run.runner import run_case
@@ -177,7 +179,12 @@ def measure(scene: str, dx: float, sph: dict, out: Path, echo, settle=None) -> d
     nx, nz = math.ceil(LENGTH / CELL), math.ceil(DEPTH / CELL)
     flows = []
 
+    held = {}
+
     def make(model):
+        fluid = model.S[KIND, :model.n] == FLUID
+        held["mass"] = float(model.S[MASS, :model.n][fluid].sum())
+        held["b"], held["gamma"] = model.physics.b_tait, model.physics.gamma
         flows.append(MeanFlow(model, nx, nz))
         return flows[0]
 
@@ -213,9 +220,12 @@ def measure(scene: str, dx: float, sph: dict, out: Path, echo, settle=None) -> d
     f_side = rho * grav * d * d / 2
     loads = {"left wall Fx": rel(-mean("f_left_fx"), f_side),
              "left wall moment about its foot": rel(mean("f_left_m"), rho * grav * d ** 3 / 6)}
+    loads["left wall Fx against the held column"] = rel(
+        -mean("f_left_fx"), held_column_thrust(d, rho, grav, held["b"], held["gamma"]))
     if scene == "tank":
         loads["right wall Fx"] = rel(mean("f_right_fx"), f_side)
         loads["bed Fz"] = rel(-mean("f_bed_fz"), rho * grav * d * LENGTH)
+        loads["bed Fz against the water held"] = rel(-mean("f_bed_fz"), held["mass"] * grav)
     pressures = {}
     for k, frac in enumerate((0.25, 0.5, 0.75)):
         z = frac * d
@@ -235,6 +245,16 @@ def measure(scene: str, dx: float, sph: dict, out: Path, echo, settle=None) -> d
                      for k, v in speeds.items())
          + f"; still level {level:+.3f} dx")
     return result
+
+
+def held_column_thrust(d: float, rho0: float, g: float, b: float, gamma: float) -> float:
+    """The thrust (N/m) on a side wall of the water the scene holds: its fluid is laid at the
+    density of eq. (9) under rho0 g (d - z) with mass rho dx^2, so a column's pressure at
+    depth D is the weight above it, p(D) = g int_0^D rho0 (1 + rho0 g D' / B)^(1/gamma) dD',
+    integrated here over the depth (rho0 g d^2 / 2 in the incompressible limit)."""
+    a = rho0 * g / b
+    k = 1.0 + 1.0 / gamma
+    return b / k * (math.expm1((k + 1.0) * math.log1p(a * d)) / (a * (k + 1.0)) - d)
 
 
 def run_loads(out: Path, spacings=(0.04, 0.02), scenes=SCENES, sph: dict | None = None,
