@@ -125,7 +125,11 @@ def reference(S, prm):
         vb = m[nb] / rho[nb]
         dif = 2 * (rho[a] - rho[nb]) * rdot / (r[nb] ** 2 + eta2)
         if dd == pm.DIFFUSION_FOURTAKAS:
-            hyd = rho0 * ((1 + rho0 * G * rz[nb] / b) ** (1 / gamma) - 1)
+            # still water's density step through a (dp = rho g dz), from eq. (9) directly
+            p_a = b * ((rho[a] / rho0) ** gamma - 1)
+            xh = rho[a] * G * rz[nb] / (b + p_a)
+            hyd = rho[a] * (np.expm1(xh) if gamma == 1 else
+                            (1 + (1 - 1 / gamma) * xh) ** (1 / (gamma - 1)) - 1)
             dif = 2 * (rho[a] - rho[nb] + hyd) * rdot / (r[nb] ** 2 + eta2)
         elif dd == pm.DIFFUSION_ANTUONO:
             gs = (S[st.GRX, a] + S[st.GRX, nb]) * rx[nb] + (S[st.GRZ, a] + S[st.GRZ, nb]) * rz[nb]
@@ -188,25 +192,36 @@ def test_renormalised_gradient_is_exact_for_a_linear_field():
     assert np.allclose(S[st.GRZ, fl], -7.0, atol=1e-9)
 
 
+def rest_density(depth, rho0, g, b, gamma):
+    """Still water's density at a depth below its surface, at rest under dp = rho g dz with
+    eq. (9): (1 + p / B)^(1 - 1/gamma) = 1 + (1 - 1/gamma) rho0 g depth / B."""
+    k = 1.0 - 1.0 / gamma
+    return rho0 * (1.0 + k * rho0 * g * depth / b) ** (1.0 / (gamma * k))
+
+
 @pytest.mark.parametrize("kind", ["antuono", "fourtakas"])
 def test_diffusion_leaves_a_hydrostatic_column_hydrostatic(kind):
-    """At rest in the hydrostatic density field, delta-SPH and Fourtakas add (almost) nothing to
-    the continuity rate inside the fluid, where Molteni's term is of order delta h c0 grad rho."""
+    """At rest in still water's density field (dp = rho g dz), delta-SPH and Fourtakas add
+    (almost) nothing to the continuity rate inside the fluid, where Molteni's term is of order
+    delta h c0 grad rho."""
     rates = {}
     for form in ("molteni", kind):
         _, m = tank(depth=1.0, density_diffusion={"type": form, "delta": 0.1})
-        S = m.S
+        S, ph = m.S, m.physics
+        fl = S[st.KIND] == st.FLUID
+        S[st.RHO, fl] = rest_density(1.0 - S[st.Z, fl], ph.rho_ref, ph.gravity, ph.b_tait,
+                                     ph.gamma)
+        equation_of_state_all(S, m.n, m.prm)
         renormalised_density_gradient(S, m.n, m.prm, m.cstart)
         compute_rates_modern(S, m.n, m.prm, m.cstart)
-        fl = S[st.KIND] == st.FLUID
         # two supports (2h = 0.17 m) from the bed, the surface and the walls
         inner = fl & (S[st.Z] > 0.35) & (S[st.Z] < 0.65) & (S[st.X] > 0.35) & (S[st.X] < 0.65)
         rates[form] = np.abs(S[st.DRHO, inner])
     assert rates["molteni"].max() > 1e-2
-    # Antuono's term vanishes for any field its renormalised gradient is exact for; Fourtakas'
-    # hydrostatic part is the column's density difference as if it started at the surface,
-    # exact to first order in rho0 g dz / B only: a few per cent of Molteni's term remain
-    limit = (1e-3 if kind == "antuono" else 0.1) * rates["molteni"].max()
+    # Antuono's term vanishes for any field its renormalised gradient is exact for (a linear
+    # one; this one is curved a little); Fourtakas' hydrostatic part is this field's pair by
+    # pair, to round-off
+    limit = (1e-3 if kind == "antuono" else 1e-8) * rates["molteni"].max()
     assert rates[kind].max() < limit
 
 
@@ -218,6 +233,35 @@ def test_hydrostatic_difference_series_matches_the_power():
         exact = 1000 * ((1 + 1000 * G * dz / b) ** (1 / 7) - 1)
         got = hydrostatic_density_difference(1000.0, G, b, 7.0, dz)
         assert got == pytest.approx(exact, rel=1e-9, abs=1e-12)
+
+
+def test_the_hydrostatic_step_follows_still_water_at_any_depth():
+    """Fourtakas' hydrostatic part, taken along the profile through a's own density, is the
+    density difference of water at rest (dp = rho g dz) to round-off at any depth; taken from
+    the surface (hydrostatic_density_difference) its slope at depth is 5 p / (rho0 c^2) too
+    steep (gamma 7)."""
+    from csph_cli.model.diffusion import hydrostatic_density_difference, hydrostatic_density_step
+
+    rho0, gamma, c0 = 1000.0, 7.0, 12.0 * math.sqrt(G * 0.4)
+    b = rho0 * c0 ** 2 / gamma
+    for depth in (0.0, 0.1, 0.4, 3.0):
+        rho_a = rest_density(depth, rho0, G, b, gamma)
+        p_a = b * ((rho_a / rho0) ** gamma - 1.0)
+        for dz in (-0.04, -0.01, 0.01, 0.04):  # dz = z_a - z_b: b lies dz below a
+            want = rest_density(depth + dz, rho0, G, b, gamma) - rho_a
+            got = hydrostatic_density_step(rho_a, G * rho_a / (b + p_a), gamma, dz)
+            assert got == pytest.approx(want, rel=1e-10)
+        # gamma 1: rho = rho0 (1 + p / B), B = rho0 c^2, at rest rho0 exp(g depth / c^2)
+        got = hydrostatic_density_step(rho0 * math.exp(G * depth / c0 ** 2), G / c0 ** 2, 1.0,
+                                       0.04)
+        want = rho0 * (math.exp(G * (depth + 0.04) / c0 ** 2) - math.exp(G * depth / c0 ** 2))
+        assert got == pytest.approx(want, rel=1e-10)
+        if depth > 0.4:  # the first-order slope below applies where p << rho0 c^2
+            continue
+        surface = hydrostatic_density_difference(rho0, G, b, gamma, 1e-3)
+        step = hydrostatic_density_step(rho_a, G * rho_a / (b + p_a), gamma, 1e-3)
+        assert surface / step - 1.0 == pytest.approx(5.0 * p_a / (rho0 * c0 ** 2), rel=0.02,
+                                                     abs=1e-5)
 
 
 # --------------------------------------------------------------------------- mDBC

@@ -18,11 +18,10 @@ its ghost is wet (pressure_terms_against_mdbc)."""
 import math
 
 from .cells import boundary_end, cell_coords, fluid_segment, row_segment, row_segments, wrapped_x
-from .diffusion import hydrostatic_density_difference
+from .diffusion import hydrostatic_density_step
 from .jit import kernel, parallel, prange
 from .kernel import kernel_grad_factor, kernel_w
 from .params import (
-    B_TAIT,
     BOUNDARY,
     BOUNDARY_MDBC,
     CELL_REACH,
@@ -38,7 +37,25 @@ from .params import (
     H,
 )
 from .sharing import dealt_slice, slice_bounds, slice_count, thread_count
-from .state import FIXED, FLUID, KIND, MASS, NX, NZ, PADDLE, RHO, UV, WD, WET, WV, U, W, X, Z
+from .state import (
+    FIXED,
+    FLUID,
+    KIND,
+    LAPSE,
+    MASS,
+    NX,
+    NZ,
+    PADDLE,
+    RHO,
+    UV,
+    WD,
+    WET,
+    WV,
+    U,
+    W,
+    X,
+    Z,
+)
 from .terms import lennard_jones_factor
 
 DET_MIN = 1e-3  # below it the corrected system is ill-posed (too few fluid neighbours)
@@ -60,7 +77,7 @@ def mdbc_density(S, n, prm, cstart):
     reach = int(prm[CELL_REACH])
     segments = row_segments(prm)
     support2 = 4.0 * h * h
-    rho_ref, b_tait, gamma, g = prm[RHO_REF], prm[B_TAIT], prm[GAMMA], -prm[GZ]
+    rho_ref, gamma, g = prm[RHO_REF], prm[GAMMA], -prm[GZ]
     walls = int(prm[BOUNDARY]) == BOUNDARY_MDBC
     paddle = walls or prm[PADDLE_BOUNDARY] > 0.0  # or the paddle alone, beside dynamic walls
     mirrored = int(prm[MDBC_VELOCITY]) != MDBC_VELOCITY_ZERO  # no_slip or free_slip
@@ -115,9 +132,10 @@ def mdbc_density(S, n, prm, cstart):
                         b0 += rho_b * w
                         b1 += rho_b * gx
                         b2 += rho_b * gz
-                        # b's density carried to a's height: rho_b - (rho^H_b - rho^H_a)
-                        b3 += (rho_b - hydrostatic_density_difference(rho_ref, g, b_tait, gamma,
-                                                                      S[Z, a] - S[Z, b])) * w
+                        # b's density carried to a's height along still water's profile
+                        # through b: rho_b + (rho^H_a - rho^H_b)
+                        b3 += (rho_b + hydrostatic_density_step(rho_b, g * S[LAPSE, b], gamma,
+                                                                S[Z, b] - S[Z, a])) * w
                         if mirrored:
                             ub, wb = S[U, b], S[W, b]
                             u0 += ub * w

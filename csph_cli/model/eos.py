@@ -2,7 +2,7 @@
 
 from .jit import kernel, parallel, prange
 from .params import B_TAIT, C_REF, GAMMA, RHO_REF
-from .state import FLUID, KIND, MASS, PR2, RETIRED, RHO, VOL, C, P
+from .state import FLUID, KIND, LAPSE, MASS, PR2, RETIRED, RHO, VOL, C, P
 
 
 def tait_b(rho_ref: float, c_ref: float, gamma: float) -> float:
@@ -42,13 +42,15 @@ def tait_state(rho, rho_ref, b, gamma, c_ref):
 
 @kernel
 def state_from_density(S, i, rho_ref, b, gamma, c_ref):
-    """Particle i's pressure (eq. 9), sound speed, p / rho^2 and volume m / rho from its density:
-    what the modern gather reads per neighbour (a division per particle, not per pair)."""
+    """Particle i's pressure (eq. 9), sound speed, p / rho^2, volume m / rho and lapse
+    rho / (B + p) from its density: what the modern gather reads per neighbour (divisions per
+    particle, not per pair)."""
     rho = S[RHO, i]
     p, S[C, i] = tait_state(rho, rho_ref, b, gamma, c_ref)
     S[P, i] = p
     S[PR2, i] = p / (rho * rho)
     S[VOL, i] = S[MASS, i] / rho
+    S[LAPSE, i] = rho / (b + p)
 
 
 def tait_density(p, rho_ref: float, b: float, gamma: float):

@@ -16,7 +16,7 @@ one by one."""
 import math
 
 from .cells import fluid_segment, row_segment, row_segments
-from .diffusion import diffusion_factor, fourtakas_diffusion, hydrostatic_density_difference
+from .diffusion import diffusion_factor, fourtakas_diffusion, hydrostatic_density_step
 from .jit import kernel, parallel, prange
 from .kernel import kernel_grad_factor
 from .params import (
@@ -36,7 +36,7 @@ from .params import (
     H,
 )
 from .sharing import thread_count
-from .state import MASS, PR2, RHO, VOL, U, W, X, Z
+from .state import LAPSE, MASS, PR2, RHO, VOL, U, W, X, Z
 from .terms import continuity_term
 from .viscosity import laminar_viscosity_reciprocal, momentum_pair
 
@@ -68,6 +68,7 @@ def cell_pairs_once(S, prm, cstart, acc, ix, iz, consts):
     for a in range(cstart[cell], cstart[cell + 1]):
         xa, za, ua, wa = S[X, a], S[Z, a], S[U, a], S[W, a]
         rho_a, m_a, v_a, pr2_a = S[RHO, a], S[MASS, a], S[VOL, a], S[PR2, a]
+        lapse_a = g * S[LAPSE, a]
         drho = 0.0
         ax = 0.0
         az = 0.0
@@ -97,7 +98,7 @@ def cell_pairs_once(S, prm, cstart, acc, ix, iz, consts):
                     drho += continuity_term(m_b, grad_f, du, dw, dx, dz)
                     drho += fourtakas_diffusion(
                         diffusion_factor(delta_hc, v_b, grad_f, r2, inv_r2e), rho_a, rho_b,
-                        hydrostatic_density_difference(rho_ref, g, b_tait, gamma, dz))
+                        hydrostatic_density_step(rho_a, lapse_a, gamma, dz))
                     s = momentum_pair(m_b, pr2_a, pr2_b, 0.0, grad_f)
                     sv = laminar_viscosity_reciprocal(m_b, nu, grad_f, r2, inv_both)
                     ax += s * dx + sv * du
@@ -106,7 +107,7 @@ def cell_pairs_once(S, prm, cstart, acc, ix, iz, consts):
                     acc[b, 0] += continuity_term(m_a, grad_f, -du, -dw, -dx, -dz)
                     acc[b, 0] += fourtakas_diffusion(
                         diffusion_factor(delta_hc, v_a, grad_f, r2, inv_r2e), rho_b, rho_a,
-                        hydrostatic_density_difference(rho_ref, g, b_tait, gamma, -dz))
+                        hydrostatic_density_step(rho_b, g * S[LAPSE, b], gamma, -dz))
                     s = momentum_pair(m_a, pr2_b, pr2_a, 0.0, grad_f)
                     sv = laminar_viscosity_reciprocal(m_a, nu, grad_f, r2, inv_both)
                     acc[b, 1] -= s * dx + sv * du

@@ -17,7 +17,7 @@ from .diffusion import (
     antuono_diffusion,
     diffusion_factor,
     fourtakas_diffusion,
-    hydrostatic_density_difference,
+    hydrostatic_density_step,
     molteni_diffusion,
 )
 from .jit import kernel, parallel, prange, serial
@@ -74,6 +74,7 @@ from .state import (
     GRX,
     GRZ,
     KIND,
+    LAPSE,
     MASS,
     NX,
     NZ,
@@ -118,7 +119,7 @@ def fluid_pairs(S, a, first, last, xa_image, pa, acc, consts, code, diffusion, l
     drho ... divr carried on in the order of the range, the options as arguments (constants
     at the preset's call site, so that the compiler drops the other options' branches). pa: a's
     values, acc: the sums so far, consts: the run's constants (tuples: 31 arguments at most)."""
-    za, ua, wa, rho_a, c_a, pr2_a, gra_x, gra_z, txx_a, txz_a, tzz_a = pa
+    za, ua, wa, rho_a, c_a, pr2_a, gra_x, gra_z, txx_a, txz_a, tzz_a, lapse_a = pa
     drho, ax, az, vx, vz, vsig, cgx, cgz, divr = acc
     (h, inv_h, sigma, eta2, support2, delta_hc, rho_ref, g, b_tait, gamma, nu, alpha,
      beta) = consts
@@ -146,8 +147,7 @@ def fluid_pairs(S, a, first, last, xa_image, pa, acc, consts, code, diffusion, l
             factor = diffusion_factor(delta_hc, v_b, grad_f, r2, inv_r2e)
             if diffusion == DIFFUSION_FOURTAKAS:
                 drho += fourtakas_diffusion(factor, rho_a, rho_b,
-                                            hydrostatic_density_difference(
-                                                rho_ref, g, b_tait, gamma, dz))
+                                        hydrostatic_density_step(rho_a, lapse_a, gamma, dz))
             elif diffusion == DIFFUSION_ANTUONO:
                 gsum = (gra_x + S[GRX, b]) * dx + (gra_z + S[GRZ, b]) * dz
                 drho += antuono_diffusion(factor, rho_a, rho_b, gsum)
@@ -188,7 +188,7 @@ def wall_pairs(S, a, first, last, xa_image, pa, acc, consts, wall_consts, code, 
     """Eqs. (3)-(4) over one range of boundary neighbours b of the fluid particle a, the wall's
     model among them (Lennard-Jones, dynamic, mDBC with its contact guard) and the paddle's
     power; as fluid_pairs, the sums carried on and the options as arguments."""
-    za, ua, wa, rho_a, c_a, pr2_a, gra_x, gra_z, txx_a, txz_a, tzz_a = pa
+    za, ua, wa, rho_a, c_a, pr2_a, gra_x, gra_z, txx_a, txz_a, tzz_a, lapse_a = pa
     drho, ax, az, vsig, cgx, cgz, divr, power = acc
     (h, inv_h, sigma, eta2, support2, delta_hc, rho_ref, g, b_tait, gamma, nu, alpha,
      beta) = consts
@@ -382,7 +382,8 @@ def gather_rates(S, n, prm, cstart, specialise, pairs, once):
             txx_a = txz_a = tzz_a = 0.0
             if sps:  # tau_a / rho_a^2
                 txx_a, txz_a, tzz_a = S[TXX, a] / rho_a, S[TXZ, a] / rho_a, S[TZZ, a] / rho_a
-            pa = (za, ua, wa, rho_a, c_a, pr2_a, gra_x, gra_z, txx_a, txz_a, tzz_a)
+            pa = (za, ua, wa, rho_a, c_a, pr2_a, gra_x, gra_z, txx_a, txz_a, tzz_a,
+                  g * S[LAPSE, a])
             for jz in range(iz - reach, iz + reach + 1):
                 for seg in range(segments):
                     first, last, shift = row_segment(cstart, prm, ix, jz, reach, seg)

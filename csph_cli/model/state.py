@@ -20,26 +20,28 @@ RETIRED = 3
 X, Z, U, W, RHO, P, MASS, KIND, ID, C, XR, ZR = range(12)
 N_CARRIED_PAPER = 12
 NX, NZ, NXR, NZR, WD = range(12, 17)
-# p / rho^2 and m / rho, which the modern gather reads per neighbour instead of dividing per pair
-# (written with the pressure, so they travel with it)
-PR2, VOL = range(17, 19)
-N_CARRIED = 19
+# p / rho^2 and m / rho, which the modern gather reads per neighbour instead of dividing per pair,
+# and rho / (B + p) = gamma / c^2, g times which is still water's relative density gradient at
+# this density (Fourtakas' diffusion, mDBC's ghosts); written with the pressure, so they travel
+# with it
+PR2, VOL, LAPSE = range(17, 20)
+N_CARRIED = 20
 # scratch rows: values at time n, rates, per-particle time-step bound, power the paddle
 # puts into the particle; the renormalised density gradient (Antuono's diffusion), the
 # concentration gradient and the divergence of position (shifting, free-surface detection)
-X0, Z0, U0, W0, RHO0 = range(19, 24)
-DRHO, AX, AZ, VX, VZ, DT_BOUND, PADDLE_POWER = range(24, 31)
-GRX, GRZ, CGX, CGZ, DIVR = range(31, 36)
+X0, Z0, U0, W0, RHO0 = range(20, 25)
+DRHO, AX, AZ, VX, VZ, DT_BOUND, PADDLE_POWER = range(25, 32)
+GRX, GRZ, CGX, CGZ, DIVR = range(32, 37)
 # the velocity an mDBC particle shows the laminar term under `mdbc_velocity: no_slip` (its
 # ghost node's mirrored, so that the water's velocity goes to the wall's at the wall's face) or
 # `free_slip` (the ghost's, its normal part mirrored: no shear at the face)
-UV, WV = range(36, 38)
+UV, WV = range(37, 39)
 # the sub-particle-scale stress over the density, tau / rho (xx, xz, zz), of `laminar_sps`
-TXX, TXZ, TZZ = range(38, 41)
+TXX, TXZ, TZZ = range(39, 42)
 # an mDBC particle's wetness: the water's kernel sum at its ghost node (mdbc_density), about
 # 1/2 where the ghost stands at the water's surface
-WET = 41
-NFIELDS = 42
+WET = 42
+NFIELDS = 43
 
 
 def new_state(n: int) -> np.ndarray:
