@@ -403,3 +403,16 @@ def test_the_held_column_s_thrust_is_the_weight_above_integrated_over_the_depth(
     assert excess == pytest.approx(g * d / (3 * c * c), rel=0.02)
     assert held_column_thrust(d, rho0, g, b * 1e4, gamma) == pytest.approx(
         rho0 * g * d * d / 2, rel=1e-6)
+
+
+def test_validate_loads_says_when_a_run_ends_before_its_means_start(tmp_path, monkeypatch):
+    """A still scene that ends (or stops) before the means' start has no figures: NaN, with a
+    line that says why, not a traceback."""
+    from csph_cli.workflows.validate import loads
+
+    monkeypatch.setattr(loads, "END", 0.2)
+    said = []
+    r = loads.measure("tank", 0.05, {}, tmp_path, said.append)
+    assert any("before the means'" in line for line in said), said
+    assert math.isnan(r["mean_speed"]["left wall"]["mean"])
+    assert math.isnan(r["loads"]["left wall Fx"]["value"])

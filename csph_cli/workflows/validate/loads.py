@@ -198,7 +198,7 @@ def measure(scene: str, dx: float, sph: dict, out: Path, echo, settle=None) -> d
     h = case.sph.h_factor * dx
 
     def mean(var):
-        return float(np.mean(g[var].values[late]))
+        return float(np.mean(g[var].values[late])) if late.any() else math.nan
 
     def rel(value, ref):
         return {"value": value, "reference": ref, "error": value / ref - 1.0}
@@ -216,7 +216,12 @@ def measure(scene: str, dx: float, sph: dict, out: Path, echo, settle=None) -> d
     for name, cols in regions.items():
         s = speed[cols]
         s = s[np.isfinite(s)]
-        speeds[name] = {"mean": float(np.mean(s)), "max": float(np.max(s))}
+        # a run that stopped before SETTLE has no samples: its figures are NaN, and say so
+        speeds[name] = ({"mean": float(np.mean(s)), "max": float(np.max(s))} if s.size
+                        else {"mean": math.nan, "max": math.nan})
+    if run.summary["status"] != "ok" or not late.any():
+        echo(f"{scene} dx {dx:g}: the run stopped at t = {run.summary['t_end']:.4g} s "
+             f"({run.summary['status']}), before the means' {SETTLE:g} s: no figures")
     f_side = rho * grav * d * d / 2
     loads = {"left wall Fx": rel(-mean("f_left_fx"), f_side),
              "left wall moment about its foot": rel(mean("f_left_m"), rho * grav * d ** 3 / 6)}
