@@ -57,11 +57,11 @@ def wall_parts(case) -> dict[str, list[int]]:
     return parts
 
 
-def nearest_lines(points: np.ndarray, segments: np.ndarray, normals: np.ndarray,
+def behind_depths(points: np.ndarray, segments: np.ndarray, normals: np.ndarray,
                   reach: float) -> np.ndarray:
-    """(n_points, n_segments): whether each line is the one a point lies nearest behind
-    (distance behind the line's extension, over the segment lengthened by reach at both ends);
-    several where they are as near."""
+    """(n_points, n_segments): how far each point lies straight behind each line (its distance
+    behind the line's extension, over the segment lengthened by reach at both ends); inf where
+    it does not."""
     d = np.full((points.shape[0], segments.shape[0]), np.inf)
     for i, (x1, z1, x2, z2) in enumerate(segments):
         length = np.hypot(x2 - x1, z2 - z1)
@@ -70,30 +70,29 @@ def nearest_lines(points: np.ndarray, segments: np.ndarray, normals: np.ndarray,
         behind = -((points[:, 0] - x1) * normals[i, 0] + (points[:, 1] - z1) * normals[i, 1])
         over = (along >= -reach) & (along <= length + reach) & (behind > 0.0)
         d[over, i] = behind[over]
-    best = d.min(axis=1, keepdims=True)
-    return np.isfinite(best) & (d <= best + 1e-9 * max(reach, 1e-12))
+    return d
 
 
-def load_lines(points: np.ndarray, segments: np.ndarray, normals: np.ndarray,
+def nearest_lines(depths: np.ndarray, reach: float) -> np.ndarray:
+    """(n_points, n_segments): whether each line is the one a point lies nearest behind
+    (depths: behind_depths); several where they are as near."""
+    best = depths.min(axis=1, keepdims=True)
+    return np.isfinite(best) & (depths <= best + 1e-9 * max(reach, 1e-12))
+
+
+def load_lines(near: np.ndarray, depths: np.ndarray, normals: np.ndarray,
                reach: float) -> np.ndarray:
     """(n_points, n_segments): the lines whose load each point carries. A point of a corner's
-    block, behind two lines that are not parallel and within reach of both (straight behind
-    each, over the segment lengthened by reach), carries both: the water presses on it across
-    either face. Any other point carries the line it lies nearest behind (nearest_lines)."""
-    near = nearest_lines(points, segments, normals, reach)
-    behind = np.zeros_like(near)
-    for i, (x1, z1, x2, z2) in enumerate(segments):
-        length = np.hypot(x2 - x1, z2 - z1)
-        tx, tz = (x2 - x1) / length, (z2 - z1) / length
-        along = (points[:, 0] - x1) * tx + (points[:, 1] - z1) * tz
-        depth = -((points[:, 0] - x1) * normals[i, 0] + (points[:, 1] - z1) * normals[i, 1])
-        behind[:, i] = ((along >= -reach) & (along <= length + reach)
-                        & (depth > 0.0) & (depth <= reach))
+    block, behind two lines that are not parallel and within reach of both, carries both: the
+    water presses on it across either face. Any other point carries the lines it lies nearest
+    behind (near: nearest_lines)."""
+    carried = near.copy()
+    behind = depths <= reach
     for p in np.flatnonzero(behind.sum(axis=1) == 2):
         i, j = np.flatnonzero(behind[p])
         if abs(normals[i, 0] * normals[j, 1] - normals[i, 1] * normals[j, 0]) > 1e-6:
-            near[p] = behind[p]
-    return near
+            carried[p] = behind[p]
+    return carried
 
 
 def part_shares(near: np.ndarray, normals: np.ndarray, lines: list[int]) -> np.ndarray:
@@ -130,8 +129,9 @@ def resolve_wall_gauges(case, scene, error) -> list[WallGauge]:
     fluid = np.column_stack([scene.fluid_x, scene.fluid_z])
     normals = (segment_normals(scene.segments)
                * fluid_side(scene.segments, fluid, scene.spacing)[:, None])
-    near = nearest_lines(scene.fixed, scene.segments, normals, reach)
-    carried = load_lines(scene.fixed, scene.segments, normals, reach)
+    depths = behind_depths(scene.fixed, scene.segments, normals, reach)
+    near = nearest_lines(depths, reach)
+    carried = load_lines(near, depths, normals, reach)
     n_fixed = scene.fixed.shape[0]
     out = []
     for k, g in enumerate(case.gauges.points):
