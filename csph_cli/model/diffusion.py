@@ -26,37 +26,36 @@ def molteni_diffusion(factor, rho_a, rho_b):
 
 
 @kernel
+def binomial_step(x, m):
+    """(1 + x)^m - 1 by its binomial series to x^5 instead of a pow per pair; for |x| below
+    0.01 (a kernel support's hydrostatic step: the sound speed is at least ten times the
+    fastest flow) the first neglected term is below 1e-10 of the result."""
+    return m * x * (1.0 + ((m - 1.0) * 0.5) * x * (
+        1.0 + ((m - 2.0) * (1.0 / 3.0)) * x * (1.0 + ((m - 3.0) * 0.25) * x * (
+            1.0 + ((m - 4.0) * 0.2) * x))))
+
+
+@kernel
 def hydrostatic_density_difference(rho_ref, g, b_tait, gamma, dz):
     """rho^H_b - rho^H_a = rho0 [(1 + rho0 g dz / B)^(1/gamma) - 1] for dz = z_a - z_b, the
-    profile from the surface (Fourtakas et al. 2019; the hydrostatic Shepard filter's), by its
-    binomial series to x^5 instead of a pow per pair: x = rho0 g dz / B is below 0.01 within a
-    kernel support (the sound speed is at least ten times the fastest flow), so the first
-    neglected term is below 1e-10 of the result."""
-    # every factor but x is a constant of the run, which a gather computes once: no division
+    profile from the surface (Fourtakas et al. 2019; the hydrostatic Shepard filter's)."""
+    # every factor but dz is a constant of the run, which a gather computes once: no division
     # is left per pair
-    x = (rho_ref * g / b_tait) * dz
-    k = 1.0 / gamma
-    return (rho_ref * k) * x * (1.0 + ((k - 1.0) * 0.5) * x * (
-        1.0 + ((k - 2.0) * (1.0 / 3.0)) * x * (1.0 + ((k - 3.0) * 0.25) * x * (
-            1.0 + ((k - 4.0) * 0.2) * x))))
+    return rho_ref * binomial_step((rho_ref * g / b_tait) * dz, 1.0 / gamma)
 
 
 @kernel
 def hydrostatic_density_step(rho_a, lapse_g, gamma, dz):
     """rho^H_b - rho^H_a along still water's profile through a's density, dp = rho g dz with
     eq. (9), for dz = z_a - z_b: rho_a [(1 + u)^m - 1], u = (1 - 1/gamma) lapse_g dz, m = 1 /
-    (gamma - 1), lapse_g = rho_a g / (B + p_a) (state.LAPSE times g); exact, by the binomial
-    series to u^5 (u below 0.01 within a kernel support: the first neglected term below 1e-10
-    of the result); gamma 1 is the limit, rho_a [exp(x) - 1] with x = lapse_g dz."""
+    (gamma - 1), lapse_g = rho_a g / (B + p_a) (state.LAPSE times g); exact but for the
+    series' truncation (binomial_step); gamma 1 is the limit, rho_a [exp(x) - 1] with x =
+    lapse_g dz."""
     if gamma == 1.0:
         x = lapse_g * dz
         return rho_a * x * (1.0 + 0.5 * x * (1.0 + (1.0 / 3.0) * x * (1.0 + 0.25 * x * (
             1.0 + 0.2 * x))))
-    u = ((gamma - 1.0) / gamma) * lapse_g * dz
-    m = 1.0 / (gamma - 1.0)
-    return (rho_a * m) * u * (1.0 + ((m - 1.0) * 0.5) * u * (
-        1.0 + ((m - 2.0) * (1.0 / 3.0)) * u * (1.0 + ((m - 3.0) * 0.25) * u * (
-            1.0 + ((m - 4.0) * 0.2) * u))))
+    return rho_a * binomial_step(((gamma - 1.0) / gamma) * lapse_g * dz, 1.0 / (gamma - 1.0))
 
 
 @kernel
