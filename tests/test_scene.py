@@ -1,13 +1,13 @@
 """Tests of csph_cli.scene: boundary rows, the wet lattice and the geometric errors.
 
 Expected counts are worked out from the rules in layout.py's docstring: a case's lines are the
-wall faces; the fluid fills a square lattice of spacing dx whose nodes lie half a spacing off the
-paddle (or the leftmost wall) in x and off z = 0, x = x0 + (i + 1/2) dx, z = (j + 1/2) dx; a node
-is filled when its dx-square cell lies below the still level (or inside a block), z + dx/2 <=
-depth, and kept when it is in front of the paddle, outside the breakwater and, beside the
-paper's Lennard-Jones walls, at least GAP = 0.4 dx from every boundary line (beside layered
-walls, anywhere in front of it). So a still tank of depth d holds d / dx rows: exactly the water
-asked.
+wall faces; the fluid fills a lattice of pitch dx (fitted where the water's extent is not a whole
+number of spacings: `fitted_pitch`) whose nodes lie half a pitch off the paddle (or the leftmost
+wall) in x and off z = 0, x = x0 + (i + 1/2) dx, z = (j + 1/2) dz; a node is filled when its
+cell lies below the still level (or inside a block), z + dz/2 <= depth, and kept when it is in
+front of the paddle, outside the breakwater and, beside the paper's Lennard-Jones walls, at
+least GAP = 0.4 dx from every boundary line (beside layered walls, anywhere in front of it). So
+a still tank of depth d holds d / dz rows: exactly the water asked.
 
 Boundary particles (layers.py) lie behind the lines: layer k is the line moved (k + 1/2) dx into
 the solid and lengthened as far at both ends; the paper's Lennard-Jones walls used here
@@ -160,13 +160,47 @@ def test_still_tank_fluid_count_and_gap():
 @pytest.mark.parametrize("dx,depth", [(0.04, 0.5), (0.03, 0.41), (0.025, 0.3)])
 def test_still_tank_count_follows_the_rules(dx, depth):
     s = build_scene(tank_case(dx, depth))
-    # (0.04, 0.5): 25 x 12 = 300; (0.03, 0.41): 33 x 13 = 429; (0.025, 0.3): 40 x 12 = 480
+    # the pitches: (0.04, 0.5) 1 m / 25 and 0.5 m / 12 (12.5 rounds to even); (0.03, 0.41)
+    # 1 m / 33 and 0.41 / 14; (0.025, 0.3) dx both ways. Counts 25 x 12 = 300, 33 x 14 = 462,
+    # 40 x 12 = 480
+    px, pz = (1.0 / round(1.0 / dx), depth / round(depth / dx))
     nx = sum(1 for i in range(-2, 60)
-             if GAP * dx - 1e-12 <= (i + 0.5) * dx <= 1.0 - GAP * dx + 1e-12)
+             if GAP * dx - 1e-12 <= (i + 0.5) * px <= 1.0 - GAP * dx + 1e-12)
     nz = sum(1 for j in range(-2, 60)
-             if (j + 0.5) * dx >= GAP * dx - 1e-12 and (j + 1) * dx <= depth + 1e-9 * dx)
+             if (j + 0.5) * pz >= GAP * dx - 1e-12 and (j + 1) * pz <= depth + 1e-9 * dx)
     assert s.n_fluid == nx * nz
-    assert s.n_fluid == {0.04: 300, 0.03: 429, 0.025: 480}[dx]
+    assert s.n_fluid == {0.04: 300, 0.03: 462, 0.025: 480}[dx]
+    assert s.pitch == pytest.approx((px, pz), rel=1e-12)
+
+
+@pytest.mark.parametrize("scheme", ["paper", "modern"])
+@pytest.mark.parametrize("dx,depth,length", [(0.04, 0.65, 1.0), (0.02, 0.65, 1.01),
+                                             (0.03, 0.3, 2.0), (0.05, 0.5, 1.0)])
+def test_the_water_laid_is_the_water_asked(scheme, dx, depth, length):
+    """Whatever d / dx and L / dx: the rows end half a pitch below the level asked, the columns
+    half a pitch before the end wall, and the fluid's volumes (m / rho at t = 0) add up to
+    L d (beside the paper's walls, less the strips its 0.4 dx start gap leaves, none here: the
+    lattice's first nodes lie half a pitch out)."""
+    from csph_cli.model.state import FLUID, KIND, MASS, RHO
+    from csph_cli.run.assemble import build_model
+
+    walls = [[0.0, 1.0], [0.0, 0.0], [length, 0.0], [length, 1.0]]
+    case = case_from_dict({"name": "t", "fluid": {"spacing": dx, "depth": depth},
+                           "geometry": {"walls": [walls]}, "time": {"end": 1.0},
+                           "sph": {"scheme": scheme}})
+    s = build_scene(case)
+    px, pz = s.pitch
+    assert round(length / px) * px == pytest.approx(length, rel=1e-12)
+    assert round(depth / pz) * pz == pytest.approx(depth, rel=1e-12)
+    assert abs(px / dx - 1.0) <= 0.5 / round(length / dx) + 1e-12
+    assert abs(pz / dx - 1.0) <= 0.5 / round(depth / dx) + 1e-12
+    assert s.fluid_z.max() == pytest.approx(depth - 0.5 * pz, rel=1e-12)
+    assert s.fluid_x.max() == pytest.approx(length - 0.5 * px, rel=1e-12)
+    assert s.fluid_x.min() == pytest.approx(0.5 * px, rel=1e-12)
+    model = build_model(case, s)
+    S = model.S[:, :model.n]
+    fluid = S[KIND] == FLUID
+    assert np.sum(S[MASS][fluid] / S[RHO][fluid]) == pytest.approx(length * depth, rel=1e-12)
 
 
 def test_still_tank_wall_particles():

@@ -159,7 +159,8 @@ class Model:
     def __init__(self, fluid_x, fluid_z, fluid_surface, fixed, paddle_xz, box, physics: Physics,
                  paddle: Paddle | None = None, normals=None, wall_distance=None,
                  period: tuple[float, float] | None = None,
-                 forcing: tuple[float, float] | None = None, fluid_velocity=None):
+                 forcing: tuple[float, float] | None = None, fluid_velocity=None,
+                 pitch: tuple[float, float] | None = None):
         self.physics = ph = physics
         self.paddle = paddle
         nf, nb, npd = fluid_x.size, fixed.shape[0], paddle_xz.shape[0]
@@ -178,6 +179,9 @@ class Model:
         S[RHO] = ph.rho_ref
         S[RHO, :nf] = tait_density(p0, ph.rho_ref, ph.b_tait, ph.gamma)
         S[MASS] = S[RHO] * ph.spacing ** 2
+        if pitch is not None and pitch != (ph.spacing, ph.spacing):
+            # a lattice fitted to the water's extent: each particle stands for its own cell
+            S[MASS, :nf] = S[RHO, :nf] * (pitch[0] * pitch[1])
         if ph.boundary != "lennard_jones":
             # dynamic boundaries start at the hydrostatic density of the water above them, so
             # the fluid does not sink into them at t = 0; their mass is rho0 dx^2

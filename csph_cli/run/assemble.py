@@ -72,7 +72,8 @@ def build_model(case: Case, scene: Scene) -> Model:
     model = Model(scene.fluid_x, scene.fluid_z, scene.fluid_surface, scene.fixed, scene.paddle,
                   scene.box, physics_of(case, scene), paddle_of(case, scene), normals,
                   wall_distance, scene.period, forcing_of(case),
-                  None if scene.fluid_u is None else (scene.fluid_u, scene.fluid_w))
+                  None if scene.fluid_u is None else (scene.fluid_u, scene.fluid_w),
+                  scene.pitch)
     zone = case.geometry.damping_zone
     if zone is not None:
         model.set_damping_zone(zone.x[0], zone.x[1], zone.rate)

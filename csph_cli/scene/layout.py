@@ -1,13 +1,19 @@
 """From a validated case to particles: boundary rows behind every line, fluid where it is wet.
 
 A case's lines are the faces of its walls, bed, breakwater and paddle. Boundary particles lie in
-rows behind them, the first half a spacing behind (scene/layers.py), and the fluid fills the
-lattice of spacing dx whose nodes lie half a spacing in front of the bed (z = dx/2, 3 dx/2, ...)
-and of the paddle (or the leftmost wall) in x, so that every fluid particle stands for the
-dx-square of water around it: a still tank of `depth` d holds d / dx rows, its top row half a
-spacing below the still level, and the fluid's effective bed and walls are the case's lines for
+rows behind them, the first half a spacing behind (scene/layers.py), and the fluid fills a
+lattice whose nodes lie half a pitch in front of the bed (z = dz/2, 3 dz/2, ...) and of the
+paddle (or the leftmost wall) in x, so that every fluid particle stands for the cell of water
+around it and carries its mass: a still tank of `depth` d holds d / dz rows, its top row half a
+pitch below the still level, and the fluid's effective bed and walls are the case's lines for
 every boundary type (the first fluid row a whole spacing from the first boundary row, where the
-dynamic boundaries hold it and where eq. (10)'s r0 = dx puts it at rest).
+dynamic boundaries hold it and where eq. (10)'s r0 = dx puts it at rest). The pitch is dx where
+the water's extent is a whole number of spacings; elsewhere it is fitted (`fitted_pitch`): the
+rows to the still level (or the highest block's top), the columns of water laid by depth from
+the paddle to the first vertical face the water meets (an end wall, a vertical breakwater), a
+stretch of at most 1 / (2 n) over n spacings. Without it the water would stop up to half a
+spacing short of the level or the wall asked for, or run half a spacing past it: d 0.65 m at
+dx 0.02 was laid 0.64 m deep.
 
 A node is filled when its dx-square cell lies below the still-water level or inside a block,
 and wet when it is reachable from the interior without crossing a boundary line (a flood fill
@@ -49,6 +55,7 @@ class Scene:
     """Particles of a case at t = 0 and the geometry facts later layers need."""
 
     spacing: float
+    pitch: tuple[float, float]  # the fluid lattice's (column, row) spacing: dx, unless fitted
     fluid_x: np.ndarray
     fluid_z: np.ndarray
     fluid_surface: np.ndarray  # free-surface height above each fluid particle at rest
@@ -139,7 +146,15 @@ def build_scene(case: Case) -> Scene:
         # the ends of the period close the flood fill, not the water: they are no walls
         seams = np.array([[x, zmin - 10 * dx, x, zmax + z_wet + 10 * dx] for x in (xmin, xmax)])
     gap = start_gap(case.sph.boundary) * dx
-    fx, fz, surf = _wet_lattice(case, segments, paddle_seg, bw_poly, dx, still,
+    # the lattice fitted to the water asked for: rows to the still level (or the highest
+    # block's top), columns to the end wall of water laid by depth (a block keeps dx)
+    dz = fitted_pitch(still, dx)
+    x0 = wm.x if wm is not None else xmin
+    dxc = dx
+    if case.fluid.depth is not None and period is None:
+        dxc = column_pitch(x0, -1.0 if getattr(wm, "facing", "+x") == "-x" else 1.0,
+                           segments, still, dx)
+    fx, fz, surf = _wet_lattice(case, segments, paddle_seg, bw_poly, x0, (dxc, dz), still,
                                 (xmin, xmax, zmin), gap, seams)
     if fx.size == 0:
         raise SceneError("fluid: no fluid particle fits inside the walls (check fluid.depth / "
@@ -147,7 +162,7 @@ def build_scene(case: Case) -> Scene:
     wave = None
     if case.initial_wave is not None:
         wave, bed = _initial_wave(case, wall_segs, period, still)
-        fx, fz, surf = lay_wave(fx, fz, period[0], bed, wave, dx)
+        fx, fz, surf = lay_wave(fx, fz, period[0], bed, wave, dxc, dz)
     if case.fluid.jitter > 0.0:
         fx, fz = _jittered(fx, fz, surf, case.fluid.jitter * dx,
                            np.concatenate([segments, paddle_seg]), bw_poly, dx, gap)
@@ -173,9 +188,9 @@ def build_scene(case: Case) -> Scene:
     box = (xmin - margin, xmax + margin, zmin - margin, top + max(margin, 0.5 * (top - zmin)))
     _check_gauges(case, box)
     wave_height = _wave_height(case, still) if wave is None else wave.height
-    scene = Scene(spacing=dx, fluid_x=fx, fluid_z=fz, fluid_surface=surf, fixed=fixed,
-                  paddle=paddle, box=box, segments=segments, leak_lines=rows, still_level=still,
-                  wave_height=wave_height, breakwater=bw_poly, period=period,
+    scene = Scene(spacing=dx, pitch=(dxc, dz), fluid_x=fx, fluid_z=fz, fluid_surface=surf,
+                  fixed=fixed, paddle=paddle, box=box, segments=segments, leak_lines=rows,
+                  still_level=still, wave_height=wave_height, breakwater=bw_poly, period=period,
                   initial_wave=wave, **velocity, **boundary_rows)
     if case.gauges is not None and any(g.kind in WALL_GAUGES for g in case.gauges.points):
         scene.wall_gauges = resolve_wall_gauges(case, scene, _scene_error)
@@ -218,6 +233,29 @@ def _wave_height(case: Case, still: float) -> float:
 
     return height_for_stroke(wm.type, wm.stroke, wm.period, still,
                              wm.hinge_z if wm.type == "flap" else 0.0, case.gravity)
+
+
+def fitted_pitch(length: float, dx: float) -> float:
+    """The lattice's spacing along a length the water fills: dx where the length is a whole
+    number of spacings, else the length over the nearest whole number of them (a stretch of at
+    most 1 / (2 n) over n spacings), so that the water ends where the case puts its end."""
+    count = length / dx
+    n = max(1, round(count))
+    if length <= 0.0 or abs(count - n) <= 1e-9 * max(1.0, count):
+        return dx
+    return length / n
+
+
+def column_pitch(x0: float, direction: float, segments: np.ndarray, still: float,
+                 dx: float) -> float:
+    """The columns' spacing: fitted from the lattice's origin x0 (the paddle's face, else the
+    leftmost wall) to the first vertical face the still water meets in `direction` (an end wall,
+    a vertical breakwater), dx where there is none."""
+    vertical = np.abs(segments[:, 0] - segments[:, 2]) <= 1e-9 * dx
+    wet = np.minimum(segments[:, 1], segments[:, 3]) < still
+    ahead = (segments[vertical & wet, 0] - x0) * direction
+    ahead = ahead[ahead > dx]
+    return fitted_pitch(float(ahead.min()), dx) if ahead.size else dx
 
 
 def start_gap(boundary: str) -> float:
@@ -263,11 +301,12 @@ def _period(case: Case, x0: float, x1: float) -> tuple[float, float]:
     return float(x0), float(length)
 
 
-def _wet_lattice(case, segments, paddle_seg, bw_poly, dx, still, lows, gap, seams):
-    """Flood-fill the lattice from its outer ring; what the fill cannot reach is the interior
-    (`seams`: lines that close the fill and nothing else, a periodic flume's ends)."""
+def _wet_lattice(case, segments, paddle_seg, bw_poly, x0, pitch, still, lows, gap, seams):
+    """Flood-fill the lattice (origin x0, spacings `pitch` = (dx, dz)) from its outer ring;
+    what the fill cannot reach is the interior (`seams`: lines that close the fill and nothing
+    else, a periodic flume's ends)."""
     xmin, xmax, zmin = lows
-    x0 = case.geometry.wavemaker.x if case.geometry.wavemaker is not None else xmin
+    dx, dz = pitch
     blocks = case.fluid.blocks
     z_wet = max([still] + [b.z[1] for b in blocks])
     i_lo = int(math.floor((xmin - x0) / dx)) - 2
@@ -275,8 +314,8 @@ def _wet_lattice(case, segments, paddle_seg, bw_poly, dx, still, lows, gap, seam
     xs = x0 + dx * (np.arange(i_lo, i_hi + 1) + 0.5)
     # rows only up to the highest one that can be filled: a row above the wall tops would let
     # the flood fill from outside pour over the walls into the flume
-    z_row_top = int(math.floor(z_wet / dx - 1.0 + 1e-9))
-    zs = dx * (np.arange(int(math.floor(zmin / dx)) - 2, z_row_top + 1) + 0.5)
+    z_row_top = int(math.floor(z_wet / dz - 1.0 + 1e-9))
+    zs = dz * (np.arange(int(math.floor(zmin / dz)) - 2, z_row_top + 1) + 0.5)
     gx, gz = np.meshgrid(xs, zs, indexing="ij")
     nx, nz = gx.shape
     cut = np.concatenate([segments, paddle_seg])
@@ -308,19 +347,19 @@ def _wet_lattice(case, segments, paddle_seg, bw_poly, dx, still, lows, gap, seam
         wet &= (px > wm.x) if wm.facing != "-x" else (px < wm.x)
     if bw_poly is not None:
         wet &= ~geo.inside_polygon(px, pz, bw_poly)
-    # a node is filled when its dx-square cell lies in the water: below the still level or
+    # a node is filled when its cell (dx by dz) lies in the water: below the still level or
     # inside a block
-    eps = 1e-9 * dx
-    half = 0.5 * dx
+    eps = 1e-9 * case.fluid.spacing
+    half, half_z = 0.5 * dx, 0.5 * dz
     filled = np.zeros(px.shape, dtype=bool)
     surface = np.full(px.shape, -np.inf)
     if case.fluid.depth is not None:
-        below = pz + half <= still + eps
+        below = pz + half_z <= still + eps
         filled |= below
         surface = np.where(below, still, surface)
     for b in blocks:
         inb = ((px - half >= b.x[0] - eps) & (px + half <= b.x[1] + eps)
-               & (pz - half >= b.z[0] - eps) & (pz + half <= b.z[1] + eps))
+               & (pz - half_z >= b.z[0] - eps) & (pz + half_z <= b.z[1] + eps))
         filled |= inb
         surface = np.where(inb, np.maximum(surface, b.z[1]), surface)
     wet &= filled
