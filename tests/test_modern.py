@@ -629,21 +629,34 @@ def test_breakwater_layers_lie_in_the_solid_with_normals_out_of_it(slope):
         "time": {"end": 1.0}, "sph": {"scheme": "modern"}})
     scene = build_scene(case)
     dx = scene.spacing
-    fixed, normals = scene.fixed, scene.fixed_normals
-    # nothing in the water: every fluid particle keeps more than half a spacing from every
-    # boundary one (the first row half a spacing behind the face, the fluid anywhere before it)
+    px, pz = scene.pitch
+    fixed, normals, wd = scene.fixed, scene.fixed_normals, scene.fixed_wall_distance
+    poly = scene.breakwater
+    lines = np.array([[*poly[0], *poly[1]], [*poly[1], *poly[2]]])  # the face and the crest
+    solid = geo.inside_polygon(fixed[:, 0], fixed[:, 1], poly)
+    # one lattice: the breakwater's particles are the fluid lattice's nodes (x0 = the paddle)
+    i, j = fixed[solid, 0] / px - 0.5, fixed[solid, 1] / pz - 0.5
+    assert np.allclose(i, np.round(i), atol=1e-9) and np.allclose(j, np.round(j), atol=1e-9)
+    # nothing in the water and no crowding: every fluid particle a whole pitch or more from
+    # every boundary one
     d = np.min(np.hypot(scene.fluid_x[:, None] - fixed[None, :, 0],
                         scene.fluid_z[:, None] - fixed[None, :, 1]), axis=1)
-    assert d.min() > 0.5 * dx
-    # the face's first row: in the solid, half a spacing behind the face, normals pointing out
-    # of it (half a spacing in front of the face along the normal is water)
-    poly = scene.breakwater
-    face = geo.distance_to_segments(fixed[:, 0], fixed[:, 1], np.array([[*poly[0], *poly[1]]]))
-    on_face = (np.abs(face - 0.5 * dx) < 1e-9) & (fixed[:, 1] > 0.05) & (fixed[:, 1] < 0.35)
-    assert on_face.sum() > 3
-    assert geo.inside_polygon(fixed[on_face, 0], fixed[on_face, 1], poly).all()
-    probe = fixed[on_face] + dx * normals[on_face]
-    assert not geo.inside_polygon(probe[:, 0], probe[:, 1], poly).any()
+    assert d.min() > 0.99 * min(px, pz)
+    # as deep as the walls' rows: every node of the solid within boundary_layers spacings of
+    # the face or crest is a particle, each with its distance to them as its wall distance and
+    # a unit normal out of the solid (its mirror image about the face is water)
+    depth = geo.distance_to_segments(fixed[:, 0], fixed[:, 1], lines)
+    assert np.allclose(wd[solid], depth[solid], atol=1e-12)
+    assert depth[solid].max() < case.sph.boundary_layers * dx
+    xs = px * (np.arange(-5, round(3.2 / px)) + 0.5)
+    zs = pz * (np.arange(0, round(0.5 / pz)) + 0.5)
+    gx, gz = (g.ravel() for g in np.meshgrid(xs, zs, indexing="ij"))
+    want = (geo.inside_polygon(gx, gz, poly)
+            & (geo.distance_to_segments(gx, gz, lines) < case.sph.boundary_layers * dx))
+    assert solid.sum() == want.sum() > 20
+    assert np.allclose(np.hypot(normals[solid, 0], normals[solid, 1]), 1.0)
+    mirror = fixed[solid] + 2.0 * wd[solid, None] * normals[solid]
+    assert not geo.inside_polygon(mirror[:, 0], mirror[:, 1], poly).any()
 
 
 def near_a_bed_particle(m):

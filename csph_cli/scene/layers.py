@@ -124,6 +124,35 @@ def lay(segments: np.ndarray, into_fluid: np.ndarray, dx: float, n_layers: int,
     return Layers(np.concatenate(pts), np.concatenate(nrm), np.concatenate(dist))
 
 
+def lattice_face(segments: np.ndarray, poly: np.ndarray, lattice: tuple[float, float, float],
+                 dx: float, n_layers: int) -> Layers:
+    """The breakwater's face and crest as the fluid lattice's own nodes inside the solid, within
+    n_layers spacings of the lines (`lattice`: x0 and the column and row pitch, nodes at
+    x0 + (i + 1/2) px, (j + 1/2) pz): fluid and boundary then fill one lattice, with no gap or
+    overlap where a sloped face cuts it. Each node's normal points at its nearest point of the
+    lines, its wall distance the distance to it, so mDBC's ghost mirrors it about the face."""
+    x0, px, pz = lattice
+    depth = n_layers * dx
+    lo, hi = poly.min(axis=0) - depth, poly.max(axis=0) + depth
+    xs = x0 + px * (np.arange(np.floor((lo[0] - x0) / px), np.ceil((hi[0] - x0) / px)) + 0.5)
+    zs = pz * (np.arange(np.floor(lo[1] / pz), np.ceil(hi[1] / pz)) + 0.5)
+    gx, gz = (a.ravel() for a in np.meshgrid(xs, zs, indexing="ij"))
+    best = np.full(gx.shape, np.inf)
+    foot = np.zeros((gx.size, 2))
+    for x1, z1, x2, z2 in segments:
+        ex, ez = x2 - x1, z2 - z1
+        t = np.clip(((gx - x1) * ex + (gz - z1) * ez) / (ex * ex + ez * ez), 0.0, 1.0)
+        fx, fz = x1 + t * ex, z1 + t * ez
+        d = np.hypot(gx - fx, gz - fz)
+        nearer = d < best
+        best[nearer] = d[nearer]
+        foot[nearer] = np.column_stack([fx, fz])[nearer]
+    inside = geo.inside_polygon(gx, gz, poly) & (best > 1e-9 * dx) & (best < depth)
+    points = np.column_stack([gx, gz])[inside]
+    normals = (foot[inside] - points) / best[inside, None]
+    return Layers(points, normals, best[inside])
+
+
 def keep(layers: Layers, mask: np.ndarray) -> Layers:
     return Layers(layers.points[mask], layers.normals[mask], layers.wall_distance[mask])
 
@@ -207,11 +236,13 @@ def first_rows(lines: np.ndarray, into_fluid: np.ndarray, dx: float,
 
 
 def layered_boundary(wall_segs, bw_segs, bw_poly, paddle_seg, paddle_facing: float,
-                     fluid: np.ndarray, dx: float,
-                     n_layers: int) -> tuple[Layers, Layers, np.ndarray]:
+                     fluid: np.ndarray, dx: float, n_layers: int,
+                     lattice: tuple[float, float, float] | None = None
+                     ) -> tuple[Layers, Layers, np.ndarray]:
     """(fixed, paddle) layers of a scene: walls and the breakwater's face and crest, and the
     paddle's layers behind its line (towards -facing), none below its hinge; and the lines of
-    the fixed boundary's layer 0 (first_rows)."""
+    the fixed boundary's layer 0 (first_rows). With `lattice` (the fluid's), the breakwater is
+    the lattice's nodes inside it (lattice_face), else rows parallel to its lines."""
     paddle = empty_layers()
     if paddle_seg.shape[0]:
         normal = np.array([[paddle_facing, 0.0]])
@@ -229,7 +260,8 @@ def layered_boundary(wall_segs, bw_segs, bw_poly, paddle_seg, paddle_facing: flo
         inward = geo.inside_polygon(mid[:, 0], mid[:, 1], bw_poly)
         face_normals[inward] *= -1.0
         face_free = free_ends(bw_segs, np.concatenate([wall_segs, paddle_seg]), 0.5 * dx)
-        face = lay(bw_segs, face_normals, dx, n_layers, free=face_free)
+        face = (lattice_face(bw_segs, bw_poly, lattice, dx, n_layers) if lattice is not None
+                else lay(bw_segs, face_normals, dx, n_layers, free=face_free))
         # wall rows inside the solid are replaced by the face's rows
         outline = np.column_stack([bw_poly, np.roll(bw_poly, -1, axis=0)])
         inside = geo.inside_polygon(walls.points[:, 0], walls.points[:, 1], bw_poly)

@@ -15,7 +15,7 @@ stretch of at most 1 / (2 n) over n spacings. Without it the water would stop up
 spacing short of the level or the wall asked for, or run half a spacing past it: d 0.65 m at
 dx 0.02 was laid 0.64 m deep.
 
-A node is filled when its dx-square cell lies below the still-water level or inside a block,
+A node is filled when its cell lies below the still-water level or inside a block,
 and wet when it is reachable from the interior without crossing a boundary line (a flood fill
 from the outside marks what is not), in front of the paddle, outside the breakwater and far
 enough from every boundary line (`start_gap`). Beside layered walls (dynamic, mDBC) that is
@@ -24,8 +24,12 @@ cell there, so on a sloped face, where the lattice's nodes fall at every distanc
 line, the fluid still fills the water up to the face. A gap there leaves a sliver of missing
 water along the face: the fluid's kernel sums are short by up to 15 % (dx 0.04, a 2:1 face)
 and the pressure falls the water into the face at nearly g, which sets still water
-circulating for tens of seconds. Beside the Lennard-Jones walls, whose repulsion reaches a
-spacing from their row (eq. (10), r0 = dx), fluid keeps LJ_GAP dx from the line.
+circulating for tens of seconds. Beside layered walls the breakwater's own particles are the
+same lattice's nodes behind its face (layers.lattice_face), so that water and solid fill one
+lattice: rows laid parallel to a sloped face stand at every distance from the water's nodes,
+down to half a spacing, and the start's uneven pressures there stir still water for tens of
+seconds. Beside the Lennard-Jones walls, whose repulsion reaches a spacing from their row
+(eq. (10), r0 = dx), fluid keeps LJ_GAP dx from the line.
 """
 
 import math
@@ -173,8 +177,12 @@ def build_scene(case: Case) -> Scene:
         velocity = {"fluid_u": fu, "fluid_w": fw}
 
     facing = -1.0 if getattr(wm, "facing", "+x") == "-x" else 1.0
+    # beside layered walls the breakwater is the fluid lattice's own nodes inside it: one
+    # lattice, no gap or overlap where a sloped face cuts it (scene/layers.lattice_face)
+    lattice = (x0, dxc, dz) if case.sph.boundary != "lennard_jones" else None
     walls, pad, rows = layered_boundary(wall_segs, face_and_crest, bw_poly, paddle_seg, facing,
-                                        np.column_stack([fx, fz]), dx, case.sph.boundary_layers)
+                                        np.column_stack([fx, fz]), dx, case.sph.boundary_layers,
+                                        lattice)
     fixed, paddle = walls.points, pad.points
     boundary_rows = {}
     if case.sph.boundary != "lennard_jones":  # the Lennard-Jones force needs no normals
