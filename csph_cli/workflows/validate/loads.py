@@ -53,9 +53,15 @@ PADDLE_END = 12.0  # s: before what the zone sends back reaches the paddle
 GOALS["paddle"] = 0.05
 
 
+WET_SHARE = 0.5  # of the samples: a cell with fluid less often has no mean flow to read
+
+
 class MeanFlow(Callback):
     """Time mean of the fluid's velocity on a grid of CELL squares, sampled every
-    SAMPLE_EVERY from SETTLE on."""
+    SAMPLE_EVERY from SETTLE on, over the samples at which a cell holds fluid; a cell that
+    holds fluid at fewer than WET_SHARE of the samples (one the solid fills but for a corner,
+    or the surface's) has no mean flow to read (NaN), as the steady-streaming analysis reads
+    only cells wet throughout."""
 
     def __init__(self, model, nx: int, nz: int):
         self.model = model
@@ -63,6 +69,8 @@ class MeanFlow(Callback):
         self.su = np.zeros((nx, nz))
         self.sw = np.zeros((nx, nz))
         self.n = np.zeros((nx, nz))
+        self.wet = np.zeros((nx, nz))
+        self.samples = 0
 
     def __call__(self, sim) -> None:
         S = self.model.S
@@ -70,16 +78,20 @@ class MeanFlow(Callback):
         nx, nz = self.su.shape
         ix = np.clip((S[X, f] / CELL).astype(np.int64), 0, nx - 1)
         iz = np.clip((S[Z, f] / CELL).astype(np.int64), 0, nz - 1)
+        before = self.n.copy()
         np.add.at(self.su, (ix, iz), S[U, f])
         np.add.at(self.sw, (ix, iz), S[W, f])
         np.add.at(self.n, (ix, iz), 1.0)
+        self.wet += self.n > before
+        self.samples += 1
 
     def finalize(self, sim) -> None:
         pass
 
     def speed(self) -> np.ndarray:
-        """|time-mean velocity| per cell, NaN where no fluid came."""
-        n = np.where(self.n > 0, self.n, np.nan)
+        """|time-mean velocity| per cell, NaN where fluid came at fewer than WET_SHARE of the
+        samples."""
+        n = np.where(self.wet >= WET_SHARE * max(self.samples, 1), self.n, np.nan)
         return np.hypot(self.su / n, self.sw / n)
 
 
