@@ -47,16 +47,35 @@ def drop_close(points: np.ndarray, tol: float, keep: np.ndarray | None = None) -
     return np.array(kept).reshape(-1, 2)
 
 
-def distance_to_segments(px: np.ndarray, pz: np.ndarray, segments: np.ndarray) -> np.ndarray:
-    """Shortest distance from each point to any of the segments."""
-    best = np.full(px.shape, np.inf)
+def _feet(px: np.ndarray, pz: np.ndarray, segments: np.ndarray):
+    """Per segment, the nearest point of it to each point (x, z)."""
     for x1, z1, x2, z2 in segments:
         ex, ez = x2 - x1, z2 - z1
         length2 = ex * ex + ez * ez
         t = np.zeros_like(px) if length2 == 0 else ((px - x1) * ex + (pz - z1) * ez) / length2
         t = np.clip(t, 0.0, 1.0)
-        best = np.minimum(best, np.hypot(px - (x1 + t * ex), pz - (z1 + t * ez)))
+        yield x1 + t * ex, z1 + t * ez
+
+
+def distance_to_segments(px: np.ndarray, pz: np.ndarray, segments: np.ndarray) -> np.ndarray:
+    """Shortest distance from each point to any of the segments."""
+    best = np.full(px.shape, np.inf)
+    for fx, fz in _feet(px, pz, segments):
+        best = np.minimum(best, np.hypot(px - fx, pz - fz))
     return best
+
+
+def nearest_on_segments(px: np.ndarray, pz: np.ndarray, segments: np.ndarray):
+    """(distance, foot_x, foot_z): distance_to_segments and the nearest point of the segments
+    (of the first, where several are as near)."""
+    best = np.full(px.shape, np.inf)
+    foot_x, foot_z = np.full(px.shape, np.nan), np.full(px.shape, np.nan)
+    for fx, fz in _feet(px, pz, segments):
+        d = np.hypot(px - fx, pz - fz)
+        nearer = d < best
+        best = np.where(nearer, d, best)
+        foot_x, foot_z = np.where(nearer, fx, foot_x), np.where(nearer, fz, foot_z)
+    return best, foot_x, foot_z
 
 
 def crosses_segments(ax, az, bx, bz, segments: np.ndarray) -> np.ndarray:

@@ -56,10 +56,10 @@ def wave_start(height: float, wave_lengths: int, period_length: float, depth: fl
 
 
 def lay_wave(fx: np.ndarray, fz: np.ndarray, x0: float, bed: float, wave: WaveStart,
-             dx: float, dz: float | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+             dx: float, dz: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The still lattice's nodes refilled to the wave's surface: a column keeps its nodes below
     bed + d + eta and gains those above its top up to there, so that its water's mass is that
-    of d + eta, as the wave's (to a node; `dz` the rows' spacing, dx unless given). Returns x,
+    of d + eta, as the wave's (to a node; dx, dz the columns' and rows' spacing). Returns x,
     z and each node's surface height. A standing wave starts flat: the lattice as it is."""
     if wave.standing:
         return fx, fz, np.full(fx.shape, bed + wave.depth)
@@ -69,7 +69,6 @@ def lay_wave(fx: np.ndarray, fz: np.ndarray, x0: float, bed: float, wave: WaveSt
     tops = np.full(first.size, -np.inf)
     np.maximum.at(tops, column, fz)
     cx = fx[first]
-    dz = dx if dz is None else dz
     rise = int(math.ceil(a / dz)) + 1
     add_x = np.repeat(cx, rise)
     add_z = (tops[:, None] + dz * np.arange(1, rise + 1)[None, :]).ravel()

@@ -137,19 +137,10 @@ def lattice_face(segments: np.ndarray, poly: np.ndarray, lattice: tuple[float, f
     xs = x0 + px * (np.arange(np.floor((lo[0] - x0) / px), np.ceil((hi[0] - x0) / px)) + 0.5)
     zs = pz * (np.arange(np.floor(lo[1] / pz), np.ceil(hi[1] / pz)) + 0.5)
     gx, gz = (a.ravel() for a in np.meshgrid(xs, zs, indexing="ij"))
-    best = np.full(gx.shape, np.inf)
-    foot = np.zeros((gx.size, 2))
-    for x1, z1, x2, z2 in segments:
-        ex, ez = x2 - x1, z2 - z1
-        t = np.clip(((gx - x1) * ex + (gz - z1) * ez) / (ex * ex + ez * ez), 0.0, 1.0)
-        fx, fz = x1 + t * ex, z1 + t * ez
-        d = np.hypot(gx - fx, gz - fz)
-        nearer = d < best
-        best[nearer] = d[nearer]
-        foot[nearer] = np.column_stack([fx, fz])[nearer]
+    best, foot_x, foot_z = geo.nearest_on_segments(gx, gz, segments)
     inside = geo.inside_polygon(gx, gz, poly) & (best > 1e-9 * dx) & (best < depth)
     points = np.column_stack([gx, gz])[inside]
-    normals = (foot[inside] - points) / best[inside, None]
+    normals = (np.column_stack([foot_x, foot_z])[inside] - points) / best[inside, None]
     return Layers(points, normals, best[inside])
 
 

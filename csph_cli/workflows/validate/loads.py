@@ -78,11 +78,12 @@ class MeanFlow(Callback):
         nx, nz = self.su.shape
         ix = np.clip((S[X, f] / CELL).astype(np.int64), 0, nx - 1)
         iz = np.clip((S[Z, f] / CELL).astype(np.int64), 0, nz - 1)
-        before = self.n.copy()
         np.add.at(self.su, (ix, iz), S[U, f])
         np.add.at(self.sw, (ix, iz), S[W, f])
         np.add.at(self.n, (ix, iz), 1.0)
-        self.wet += self.n > before
+        holds = np.zeros(self.n.shape, dtype=bool)
+        holds[ix, iz] = True
+        self.wet += holds
         self.samples += 1
 
     def finalize(self, sim) -> None:
