@@ -14,7 +14,7 @@ from .cells import bin_particles, permute_carried
 from .eos import equation_of_state, equation_of_state_all, tait_density
 from .kernel import sigma_2d, sigma_wendland_2d
 from .loads import boundary_reactions
-from .loop_modern import advance_modern
+from .loop_modern import advance_modern, prepare_rates
 from .paddle import move_paddle
 from .paddle_state import new_paddle_state
 from .pairs_once import ACC_ROWS
@@ -193,7 +193,7 @@ class Model:
                 S[WD, nf:] = wall_distance
             S[NXR], S[NZR] = S[NX], S[NZ]
         S[C] = ph.c_ref
-        self.S, self.S2 = S, np.empty_like(S)
+        self.S, self.S2 = S, np.zeros_like(S)
         self.n_fluid, self.n_boundary = nf, nb + npd
         top_z = float(np.max(paddle_xz[:, 1])) if len(paddle_xz) else 0.0
         xmin, xmax, zmin, zmax = swept_box(box, paddle, top_z)
@@ -257,6 +257,11 @@ class Model:
         if paddle is not None:
             move_paddle(self.S, n, self.prm, self.paddle_state, 0.0)
         self.sort()
+        if not ph.paper_loop:
+            # the scratch rows that gauges and loads read at t = 0 (mDBC ghosts' wetness and
+            # velocity, the sub-particle stress), as the first step will compute them
+            self.prm[pm.THREADS] = numba.get_num_threads()
+            prepare_rates(self.S, n, self.prm, self.cstart)
 
     def _set_absorber(self, a: "Absorber", omega: float) -> None:
         offset = 2.5 * self.physics.h  # the middle of the three surface points (absorption.py)
