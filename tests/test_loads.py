@@ -416,3 +416,22 @@ def test_validate_loads_says_when_a_run_ends_before_its_means_start(tmp_path, mo
     assert any("before the means'" in line for line in said), said
     assert math.isnan(r["mean_speed"]["left wall"]["mean"])
     assert math.isnan(r["loads"]["left wall Fx"]["value"])
+
+
+def test_the_loads_at_the_start_are_this_state_s_not_the_buffers_memory():
+    """At t = 0, before any step, the mDBC particles' loads read their wetness and ghost
+    velocities as the first step computes them: the same after the second buffer is spoilt and
+    the particles reordered, and after those rows are computed again."""
+    from csph_cli.model.loop_modern import prepare_rates
+
+    case = tank(boundary="mdbc")
+    m = build_model(case, build_scene(case))
+    ids = m.S[st.ID, m.S[st.KIND] != st.FLUID].astype(np.int64)
+    sample = m.load_sampler(ids)
+    first = sample()[:2].copy()
+    assert np.all(np.isfinite(first)) and np.abs(first).max() > 1.0
+    m.S2[:] = np.nan
+    m.sort()
+    np.testing.assert_array_equal(sample()[:2], first)
+    prepare_rates(m.S, m.n, m.prm, m.cstart)
+    np.testing.assert_array_equal(sample()[:2], first)

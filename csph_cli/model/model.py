@@ -26,7 +26,6 @@ from .state import (
     ID,
     KIND,
     MASS,
-    N_CARRIED,
     NX,
     NXR,
     NZ,
@@ -312,10 +311,11 @@ class Model:
         return self.S.shape[1]
 
     def sort(self) -> None:
-        """Rebuild the cell list and reorder particles by cell (also done every step)."""
+        """Rebuild the cell list and reorder particles by cell (also done every step); here
+        every row travels, scratch included, so that what was computed stays with its particle."""
         bin_particles(self.S, self.n, self.prm, self._cell_of, self._cursor, self.cstart,
                       self._order)
-        permute_carried(self.S, self.S2, self._order, self.n, N_CARRIED)
+        permute_carried(self.S, self.S2, self._order, self.n, self.S.shape[0])
         self.S, self.S2 = self.S2, self.S
 
     def advance(self, t_stop: float, max_steps: int) -> AdvanceResult:
