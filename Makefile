@@ -64,11 +64,13 @@ validate: $(VENV)/.installed
 	$(BIN)/csph validate progressive_streaming
 	$(BIN)/csph validate surface_gauge
 
-# the absorbing paddle and the damping zone (3 runs, about 20 min on one core), and the vertical
-# wall's bed streaming against Longuet-Higgins, both schemes (2 runs, about 40 min on 2 cores)
+# the absorbing paddle and the damping zone (3 runs, about 20 min on one core), the vertical
+# wall's bed streaming against Longuet-Higgins, both schemes (2 runs, about 40 min on 2 cores),
+# and the study's three flumes at rest (3 runs, about 25 min on one core)
 validate-study: $(VENV)/.installed
 	$(BIN)/csph validate absorption
 	$(BIN)/csph validate streaming
+	$(BIN)/csph validate still_water
 
 # the breakwater-slope study: sweeps/slopes.yaml (the three slopes x the paper's and the modern
 # scheme) on a local Dask cluster, one run a core (docs/user/sweeps.md), then the report.

@@ -153,6 +153,31 @@ def _progressive(r: Request) -> Path:
     return r.out / "report.md"
 
 
+def _still_water(r: Request) -> Path:
+    from .still_water import run_still_water
+
+    run_still_water(r.out, spacing=r.spacing, sph=r.sph, end=r.end, runs=r.runs, echo=r.echo)
+    return r.out / "report.md"
+
+
+def _still_water_runs(runs: list[Path]) -> str | None:
+    from .still_water import AT_REST_BELOW
+
+    at_rest = 0
+    for run in runs:
+        if not all((run / n).exists() for n in ("case.yaml", "streaming.nc", "streaming.json")):
+            return (f"{run}: not a finished run with analysis.steady_streaming (case.yaml, "
+                    "streaming.nc, streaming.json)")
+        from ...case import load_case
+
+        case = load_case(run / "case.yaml")
+        if case.geometry.breakwater is None or case.geometry.wavemaker is None:
+            return f"{run}: not a run of the study's flume (a wavemaker and a breakwater)"
+        at_rest += case.geometry.wavemaker.height < AT_REST_BELOW
+    return None if at_rest else ("still_water needs a run at rest among them (geometry."
+                                 f"wavemaker.height below {AT_REST_BELOW:g} m)")
+
+
 def _surface_gauge(r: Request) -> Path:
     from .surface_gauge import run_surface_gauge
 
@@ -191,6 +216,11 @@ VALIDATIONS: dict[str, Validation] = {v.name: v for v in (
     Validation("progressive_streaming", "the mean flow under a progressive wave in a "
                "periodic flume, Eulerian and Lagrangian, against Longuet-Higgins",
                frozenset({"spacing", "set"}), _progressive, schemes=("modern",)),
+    Validation("still_water", "the breakwater study's flumes at rest: the mean flow that "
+               "bounds what the study may call streaming",
+               frozenset({"spacing", "end", "set", "from"}), _still_water, schemes=("modern",),
+               from_runs="run folders of the study's flumes, at rest and (to compare) with "
+               "waves", check_runs=_still_water_runs),
     Validation("surface_gauge", "a standing wave's height from its energy against the surface "
                "gauges' two methods, in a periodic flume", frozenset({"spacing", "set"}),
                _surface_gauge, schemes=("modern",)),
