@@ -659,6 +659,57 @@ def test_breakwater_layers_lie_in_the_solid_with_normals_out_of_it(slope):
     assert not geo.inside_polygon(mirror[:, 0], mirror[:, 1], poly).any()
 
 
+@pytest.mark.parametrize("rise", [0.5, 2.0])
+def test_a_sloped_wall_line_is_the_lattice_s_nodes_behind_it(rise):
+    """A beach drawn as a wall line (1:2 and 2:1 rise over run), beside the preset's walls: the
+    particles behind its sloped line are the fluid lattice's nodes, every node there within
+    boundary_layers spacings of it is one, each with the distance to the line as its wall
+    distance and a unit normal whose mirror image is in the water; the water a whole pitch from
+    every boundary particle, and no two boundary particles closer than a spacing."""
+    from csph_cli.scene import geometry as geo
+
+    toe, dx = 2.011, 0.04  # the toe off the lattice's columns
+    top = [toe + 0.6 / rise, 0.6]
+    case = case_from_dict({
+        "name": "beach", "fluid": {"spacing": dx, "depth": 0.3},
+        "geometry": {"walls": [[[-0.1, 0.0], [toe, 0.0], top]],
+                     "wavemaker": {"type": "flap", "x": 0.0, "top_z": 0.6, "period": 1.5,
+                                   "height": 0.03}},
+        "time": {"end": 1.0}, "sph": {"scheme": "modern"}})
+    scene = build_scene(case)
+    px, pz = scene.pitch
+    fixed, normals, wd = scene.fixed, scene.fixed_normals, scene.fixed_wall_distance
+    line = np.array([[toe, 0.0, *top]])
+    n = np.array([-rise, 1.0]) / np.hypot(rise, 1.0)  # into the water
+    side = (fixed[:, 0] - toe) * n[0] + fixed[:, 1] * n[1]
+    foot = ((fixed[:, 0] - toe) * (top[0] - toe) + fixed[:, 1] * top[1]) / (
+        (top[0] - toe) ** 2 + top[1] ** 2)
+    # behind the slope, clear of the bed's rows (z > 0) and of the line's ends
+    band = (side < 0) & (fixed[:, 1] > 0.5 * dx) & (foot > 0.1) & (foot < 0.9)
+    i, j = fixed[band, 0] / px - 0.5, fixed[band, 1] / pz - 0.5
+    assert np.allclose(i, np.round(i), atol=1e-9) and np.allclose(j, np.round(j), atol=1e-9)
+    depth = geo.distance_to_segments(fixed[:, 0], fixed[:, 1], line)
+    assert np.allclose(wd[band], depth[band], atol=1e-12)
+    assert depth[band].max() < case.sph.boundary_layers * dx
+    assert np.allclose(normals[band], n, atol=1e-12)
+    mirror = fixed[band] + 2.0 * wd[band, None] * normals[band]
+    assert np.all((mirror[:, 0] - toe) * n[0] + mirror[:, 1] * n[1] > 0)
+    xs = px * (np.arange(0, round(4.0 / px)) + 0.5)
+    zs = pz * (np.arange(0, round(0.6 / pz)) + 0.5)
+    gx, gz = (g.ravel() for g in np.meshgrid(xs, zs, indexing="ij"))
+    gside = (gx - toe) * n[0] + gz * n[1]
+    gfoot = ((gx - toe) * (top[0] - toe) + gz * top[1]) / ((top[0] - toe) ** 2 + top[1] ** 2)
+    want = ((gside < 0) & (gz > 0.5 * dx) & (gfoot > 0.1) & (gfoot < 0.9)
+            & (geo.distance_to_segments(gx, gz, line) < case.sph.boundary_layers * dx))
+    assert band.sum() == want.sum() > 20
+    d = np.min(np.hypot(scene.fluid_x[:, None] - fixed[None, :, 0],
+                        scene.fluid_z[:, None] - fixed[None, :, 1]), axis=1)
+    assert d.min() > 0.99 * min(px, pz)
+    nn = np.hypot(fixed[:, None, 0] - fixed[None, :, 0], fixed[:, None, 1] - fixed[None, :, 1])
+    np.fill_diagonal(nn, np.inf)
+    assert nn.min() > 0.99 * min(px, pz)
+
+
 def near_a_bed_particle(m):
     """The fluid particle nearest a bed particle mid-tank, moved to 0.1 dx across and 0.28 dx
     above it (within the contact guard's 0.6 dx), the state sorted again: the moved particle

@@ -144,6 +144,46 @@ def lattice_face(segments: np.ndarray, poly: np.ndarray, lattice: tuple[float, f
     return Layers(points, normals, best[inside])
 
 
+def sloped(segments: np.ndarray, dx: float) -> np.ndarray:
+    """Lines neither level nor plumb: the lattice meets rows parallel to them at every
+    distance."""
+    e = np.abs(segments[:, 2:] - segments[:, :2])
+    return (e[:, 0] > 1e-9 * dx) & (e[:, 1] > 1e-9 * dx)
+
+
+def lattice_band(segments: np.ndarray, into_fluid: np.ndarray,
+                 lattice: tuple[float, float, float], dx: float, n_layers: int,
+                 joined: np.ndarray) -> Layers:
+    """Sloped wall lines as the fluid lattice's own nodes behind them (lattice_face's rule for
+    an open line): the nodes on each line's solid side within n_layers spacings of it, each
+    with the normal and distance of its nearest point of the line (beyond an end, the end's),
+    so that a beach drawn as a wall fills one lattice with the water above it. Beyond an end
+    `joined` to a line laid in rows, none: that line's lengthened rows fill the corner. Nodes
+    that poke out in front of another line at a corner are dropped later (not_in_fluid)."""
+    x0, px, pz = lattice
+    depth = n_layers * dx
+    out = [empty_layers()]
+    for seg, (nx, nz), (shut1, shut2) in zip(segments, into_fluid, joined, strict=True):
+        lo = np.minimum(seg[:2], seg[2:]) - depth
+        hi = np.maximum(seg[:2], seg[2:]) + depth
+        xs = x0 + px * (np.arange(np.floor((lo[0] - x0) / px), np.ceil((hi[0] - x0) / px))
+                        + 0.5)
+        zs = pz * (np.arange(np.floor(lo[1] / pz), np.ceil(hi[1] / pz)) + 0.5)
+        gx, gz = (a.ravel() for a in np.meshgrid(xs, zs, indexing="ij"))
+        best, foot_x, foot_z = geo.nearest_on_segments(gx, gz, seg[None, :])
+        behind = (gx - seg[0]) * nx + (gz - seg[1]) * nz < 0.0
+        e = seg[2:] - seg[:2]
+        along = ((gx - seg[0]) * e[0] + (gz - seg[1]) * e[1]) / (e[0] ** 2 + e[1] ** 2)
+        band = (behind & (best > 1e-9 * dx) & (best < depth) & ~(shut1 & (along < 0.0))
+                & ~(shut2 & (along > 1.0)))
+        points = np.column_stack([gx, gz])[band]
+        normals = (np.column_stack([foot_x, foot_z])[band] - points) / best[band, None]
+        out.append(Layers(points, normals, best[band]))
+    return Layers(np.concatenate([o.points for o in out]),
+                  np.concatenate([o.normals for o in out]),
+                  np.concatenate([o.wall_distance for o in out]))
+
+
 def keep(layers: Layers, mask: np.ndarray) -> Layers:
     return Layers(layers.points[mask], layers.normals[mask], layers.wall_distance[mask])
 
@@ -243,7 +283,38 @@ def layered_boundary(wall_segs, bw_segs, bw_poly, paddle_seg, paddle_facing: flo
     others = np.concatenate([bw_segs, paddle_seg]) if bw_poly is not None else paddle_seg
     reach = (n_layers + ROW_OFFSET) * dx  # how far the paddle's rows stand behind it
     wall_free = free_ends(wall_segs, others, 0.5 * dx, paddle_seg, reach)
-    walls = lay(wall_segs, wall_normals, dx, n_layers, free=wall_free)
+    on_lattice = sloped(wall_segs, dx) if lattice is not None else np.zeros(len(wall_segs), bool)
+    walls = lay(wall_segs[~on_lattice], wall_normals[~on_lattice], dx, n_layers,
+                free=wall_free[~on_lattice])
+    if on_lattice.any():
+        # sloped wall lines as the lattice's nodes behind them, as the breakwater's face; the
+        # rows of level and plumb lines close their corners, and a node of the band nearer
+        # than 0.9 pitch to one of their rows is left out, so the two do not crowd there
+        rows_ends = wall_segs[~on_lattice].reshape(-1, 2)
+        band_segs = wall_segs[on_lattice]
+        joined = np.column_stack([
+            np.any(np.hypot(*(rows_ends[None] - band_segs[:, None, k:k + 2]).transpose(2, 0, 1))
+                   < 1e-9 * dx, axis=1) for k in (0, 2)]) if rows_ends.size else \
+            np.zeros((len(band_segs), 2), dtype=bool)
+        band_normals = wall_normals[on_lattice]
+        band = lattice_band(band_segs, band_normals, lattice, dx, n_layers, joined)
+        # a row's point behind a sloped line and nearer it than its own line (the lengthened
+        # rows of a short crest reach under the slope) is the band's place: left out
+        p = walls.points
+        theirs = np.zeros(p.shape[0], dtype=bool)
+        for seg, (nx, nz) in zip(band_segs, band_normals, strict=True):
+            d = geo.distance_to_segments(p[:, 0], p[:, 1], seg[None, :])
+            behind = (p[:, 0] - seg[0]) * nx + (p[:, 1] - seg[1]) * nz < 0.0
+            theirs |= behind & (d < n_layers * dx) & (d < walls.wall_distance - 1e-9 * dx)
+        walls = keep(walls, ~theirs)
+        clear = 0.9 * min(lattice[1], lattice[2])
+        lo, hi = band.points.min(axis=0) - clear, band.points.max(axis=0) + clear
+        near = walls.points[np.all((walls.points >= lo) & (walls.points <= hi), axis=1)]
+        if near.shape[0] and band.points.shape[0]:
+            gap = np.min(np.hypot(band.points[:, None, 0] - near[None, :, 0],
+                                  band.points[:, None, 1] - near[None, :, 1]), axis=1)
+            band = keep(band, gap >= clear)
+        walls = merge(walls, band, 0.5 * dx)
     lines, normals, free = wall_segs, wall_normals, wall_free
     if bw_poly is not None:
         face_normals = segment_normals(bw_segs)

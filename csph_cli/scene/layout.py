@@ -25,11 +25,12 @@ line, the fluid still fills the water up to the face. A gap there leaves a slive
 water along the face: the fluid's kernel sums are short by up to 15 % (dx 0.04, a 2:1 face)
 and the pressure falls the water into the face at nearly g, which sets still water
 circulating for tens of seconds. Beside layered walls the breakwater's own particles are the
-same lattice's nodes behind its face (layers.lattice_face), so that water and solid fill one
-lattice: rows laid parallel to a sloped face stand at every distance from the water's nodes,
-down to half a spacing, and the start's uneven pressures there stir still water for tens of
-seconds. Beside the Lennard-Jones walls, whose repulsion reaches a spacing from their row
-(eq. (10), r0 = dx), fluid keeps LJ_GAP dx from the line.
+same lattice's nodes behind its face (layers.lattice_face), and so is a sloped wall line (a
+beach drawn as a wall: layers.lattice_band), so that water and solid fill one lattice: rows
+laid parallel to a sloped face stand at every distance from the water's nodes, down to half a
+spacing, and the start's uneven pressures there stir still water for tens of seconds. Beside
+the Lennard-Jones walls, whose repulsion reaches a spacing from their row (eq. (10), r0 = dx),
+fluid keeps LJ_GAP dx from the line.
 """
 
 import math
@@ -177,8 +178,8 @@ def build_scene(case: Case) -> Scene:
         velocity = {"fluid_u": fu, "fluid_w": fw}
 
     facing = -1.0 if getattr(wm, "facing", "+x") == "-x" else 1.0
-    # beside layered walls the breakwater is the fluid lattice's own nodes inside it: one
-    # lattice, no gap or overlap where a sloped face cuts it (scene/layers.lattice_face)
+    # beside layered walls the breakwater and sloped wall lines are the fluid lattice's own
+    # nodes behind them: one lattice, no gap or overlap where a sloped face cuts it
     lattice = (x0, dxc, dz) if case.sph.boundary != "lennard_jones" else None
     walls, pad, rows = layered_boundary(wall_segs, face_and_crest, bw_poly, paddle_seg, facing,
                                         np.column_stack([fx, fz]), dx, case.sph.boundary_layers,

@@ -44,7 +44,7 @@ SAMPLE_EVERY = 0.05  # s: the mean-flow samples
 CELL = 0.05  # m: the mean-flow grid
 NEAR_WALL = 1.0  # m: the region "within 1 m of every wall and face"
 GOALS = {"mean_speed": 0.5e-3, "level_dx": 0.1, "load": 0.005, "pressure": 0.005}
-SCENES = ("tank", "slope", "flap", "piston")
+SCENES = ("tank", "slope", "beach", "flap", "piston")
 # the study's period and depth; a height within linear wavemaker theory's reach
 PADDLE_WAVE = {"period": ref.STUDY["period"], "depth": ref.STUDY["depth"], "height": 0.02}
 PADDLE_ROW = [round(1.0 + 0.2 * i, 2) for i in range(11)]  # m: the surface row, about L/2
@@ -107,6 +107,11 @@ def scene_case(scene: str, dx: float, sph: dict, out: Path, settle: dict | None 
             "output": {"dir": str(out)}, "gauges": {"every": 0.01, "points": gauges}}
     if scene == "tank":
         gauges.append({"name": "f_right", "kind": "force", "part": "walls.0.2"})
+    elif scene == "beach":  # the slope's face and crest drawn as the wall line itself
+        run = FACE_CREST * float(FACE_SLOPE.split(":")[0]) / float(FACE_SLOPE.split(":")[1])
+        data["geometry"]["walls"] = [[[0.0, WALL_TOP], [0.0, 0.0], [FACE_TOE, 0.0],
+                                      [FACE_TOE + run, FACE_CREST], [LENGTH, FACE_CREST],
+                                      [LENGTH, WALL_TOP]]]
     else:
         data["geometry"]["breakwater"] = {"toe_x": FACE_TOE, "slope": FACE_SLOPE,
                                           "crest_z": FACE_CREST}
@@ -223,7 +228,8 @@ def measure(scene: str, dx: float, sph: dict, out: Path, echo, settle=None) -> d
         near_right = xc > LENGTH - NEAR_WALL
     else:  # from 1 m before the toe to where the face meets the still level
         near_right = (xc > FACE_TOE - NEAR_WALL) & (xc < FACE_TOE + 2.0 * DEPTH)
-    far_name = "right wall" if scene == "tank" else f"{FACE_SLOPE} face"
+    far_name = {"tank": "right wall", "slope": f"{FACE_SLOPE} face"}.get(
+        scene, f"{FACE_SLOPE} beach (a wall line)")
     regions = {"left wall": near_left, far_name: near_right}
     speeds = {}
     for name, cols in regions.items():
@@ -309,8 +315,9 @@ def run_loads(out: Path, spacings=(0.04, 0.02), scenes=SCENES, sph: dict | None 
     write_text(out / "report.md", "\n".join([
         "# Validation: still water beside walls, and the loads on them", "",
         f"Scheme {label}{''.join(f', {k} {v}' for k, v in sph.items() if k != 'scheme')}; a "
-        f"tank {LENGTH:g} m long with water {DEPTH:g} m deep at rest, and the same tank with a "
-        f"{FACE_SLOPE} face from x = {FACE_TOE:g} m; {END:g} s, measured from {SETTLE:g} s "
+        f"tank {LENGTH:g} m long with water {DEPTH:g} m deep at rest, the same tank with a "
+        f"{FACE_SLOPE} breakwater face from x = {FACE_TOE:g} m, and with the same face drawn "
+        f"as its wall line (a beach); {END:g} s, measured from {SETTLE:g} s "
         f"(mean flow on {CELL:g} m cells every {SAMPLE_EVERY:g} s).", "",
         markdown_table(header, rows), ""]))
     return {"scenes": results}
