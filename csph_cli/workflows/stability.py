@@ -55,6 +55,15 @@ def slope_breaking(dx, end, height=0.12, **sph):
             "time": {"end": end}, "sph": sph}
 
 
+def beach_breaking(dx, end, height=0.12, **sph):
+    """slope_breaking's wave on the same 2:1 face drawn as the flume's own wall line (a beach:
+    scene/layers.lattice_band), run-up and backwash over a sloped wall."""
+    data = slope_breaking(dx, end, height, **sph)
+    del data["geometry"]["breakwater"]
+    data["geometry"]["walls"] = [[[-0.4, 0.0], [8.0, 0.0], [9.2, 0.6], [9.4, 0.6]]]
+    return data
+
+
 def sloshing(dx, end, **sph):
     """A tank released from a 0.4 m step of the free surface: sloshing of large amplitude."""
     return {"fluid": {"spacing": dx, "blocks": [{"x": [0.0, 0.5], "z": [0.0, 0.5]},
@@ -92,6 +101,8 @@ def matrix(quick: bool) -> list[tuple[str, str, dict]]:
         ("dambreak_wall", "extreme: dam break hitting the far wall", dambreak(0.02, 2.0)),
         ("slope_breaking", "extreme: H 0.12 m (2x) breaking on the 2:1 slope",
          slope_breaking(0.02, 12.0)),
+        ("beach_breaking", "extreme: the same wave breaking on a 2:1 beach drawn as a wall "
+         "line", beach_breaking(0.02, 12.0)),
         ("sloshing", "extreme: large-amplitude sloshing", sloshing(0.02, 4.0)),
         ("dambreak_sps", "extreme: the dam break with the SPS turbulence closure",
          dambreak(0.02, 2.0, viscosity="laminar_sps")),
