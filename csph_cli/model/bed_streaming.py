@@ -84,7 +84,9 @@ def local_fit(x: np.ndarray, f: np.ndarray, weight: np.ndarray, half_width: floa
     w = np.where(inside & good[index], weight[index], 0.0)
     s = offsets * step / half_width  # scaled, so the normal equations stay well conditioned
     powers = s[:, None] ** np.arange(7)  # (neighbour, s^0 .. s^6)
-    normal = (w @ powers)[:, np.arange(4)[:, None] + np.arange(4)[None, :]]  # (station, 4, 4)
+    # a sum in a fixed order, not a BLAS product (whose round-off moves with its thread count)
+    normal = (w[:, :, None] * powers[None, :, :]).sum(axis=1)
+    normal = normal[:, np.arange(4)[:, None] + np.arange(4)[None, :]]  # (station, 4, 4)
     weighted = w[:, :, None] * np.where(good[:, None], f, 0.0)[index]  # (station, neighbour, m)
     rhs = np.einsum("jim,ik->jkm", weighted, powers[:, :4])
     value = np.full(f.shape, np.nan, dtype=np.result_type(f, float))

@@ -88,8 +88,10 @@ class BedStreaming(Callback):
         t = (self.taken - self.n_samples + np.arange(self.n_samples)) * self.interval
         valid = np.isfinite(ring).all(axis=0)
         u = np.where(valid, ring, 0.0)
-        first = (2.0 / self.n_samples) * (np.exp(-1j * spec.omega * t) @ u)
-        second = (2.0 / self.n_samples) * (np.exp(-2j * spec.omega * t) @ u)
+        # sums in a fixed order, not a BLAS product, whose round-off moves with BLAS's thread
+        # count (a Dask worker's is 1) and, through the loop, the run's bits
+        first = (2.0 / self.n_samples) * (np.exp(-1j * spec.omega * t)[:, None] * u).sum(axis=0)
+        second = (2.0 / self.n_samples) * (np.exp(-2j * spec.omega * t)[:, None] * u).sum(axis=0)
         # the band's mean now: the last quarter period with both harmonics taken out, so the
         # loop waits an eighth of a period for what it did, not half a window
         rest = u - np.real(np.outer(np.exp(1j * spec.omega * t), first)
