@@ -115,6 +115,12 @@ def test_exact_standing_wave_gives_zero_error(tmp_path):
     assert len(wall) == 2 + 2 * n_pressures + 6
     for key, v in wall.items():
         assert abs(v["error_percent"]) < 0.01, (key, v)
+    # the same pressures at the wave number of the wave length formed: linear theory's here
+    formed = {k: v for k, v in m.items() if k.endswith("_formed_k")}
+    assert len(formed) == n_pressures
+    length_error = m["wavelength_formed"]["error_percent"]
+    for key, v in formed.items():
+        assert abs(v["error_percent"]) < 0.01 + 2 * abs(length_error), (key, v, length_error)
     # against second order, each beyond its reading at rest: the run-up, force, moment and the
     # pressures wet through the trough (z 0.1 ... 0.5 m); the means of single gauges are a few
     # pascals, so they are held to an absolute tolerance

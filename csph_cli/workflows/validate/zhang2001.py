@@ -102,13 +102,17 @@ def _wall_part(data: dict) -> str:
 
 
 def wall_loads(gauges: xr.Dataset, t, win, omega: float, k: float, d: float, standing: float,
-               standing_near: float, rho_g: float, rest: tuple[float, float]) -> dict:
+               standing_near: float, rho_g: float, rest: tuple[float, float],
+               k_formed: float = math.nan) -> dict:
     """The wall's run-up, pressures and load in the window: period-T amplitudes against linear
     standing-wave theory for the standing amplitude `standing` of the whole row's split, of the
     near split (`standing_near`) and of the run-up wire (pressure rho g A cosh kz / cosh kd,
     force rho g A tanh(kd) / k, moment about the wall's foot
     rho g A (kd sinh kd - cosh kd + 1) / (k^2 cosh kd)); the mean force against rho g d^2 / 2;
-    then the second order (`second_order_loads`) for the near split's amplitude."""
+    then the second order (`second_order_loads`) for the near split's amplitude. With
+    `k_formed`, the wave number of the wave length the run formed, the pressures also against
+    linear theory for the run-up's amplitude at that wave number: what of their profile's
+    departure is the flume's wave being shorter or longer than theory's, not the gauges."""
     out = {}
     if "runup_wall" not in gauges:
         return out
@@ -153,6 +157,13 @@ def wall_loads(gauges: xr.Dataset, t, win, omega: float, k: float, d: float, sta
         out[f"wall_pressure_amplitude_z{z:.2f}_vs_runup"] = metric(
             float(amp), float(rho_g * at_wall * np.cosh(k * z) / np.cosh(k * d)), "Pa",
             "linear theory for the run-up's amplitude")
+    if math.isfinite(k_formed):
+        for z, amp in zip(zs, pa, strict=True):
+            out[f"pressure_profile_z{z:.2f}_formed_k"] = metric(
+                float(amp),
+                float(rho_g * at_wall * np.cosh(k_formed * z) / np.cosh(k_formed * d)), "Pa",
+                "linear theory for the run-up's amplitude at the wave number of the wave "
+                "length formed")
     out["wall_force_mean"] = metric(float(abs(mean[0])), rho_g * d * d / 2, "N/m",
                                     "the window's mean horizontal force; reference the still "
                                     "water's rho g d^2 / 2 (the difference: the waves' mean)")
@@ -354,7 +365,8 @@ def analyse(gauges: xr.Dataset, f: dict) -> dict:
                                     "mean surface in the window minus the still level"),
     }
     m.update(wall_loads(gauges, t, win, omega, k, d, standing_wall, standing_near, RHO_G,
-                        rest_window(f["flume_length"], d)))
+                        rest_window(f["flume_length"], d),
+                        2 * math.pi / formed if formed > 0 else math.nan))
     return {"metrics": m, "window": [t_lo, t_hi], "window_clean": clean,
             "profiles": profiles, "envelope": {"X": X, "amplitude": amp},
             "node_velocity": {"z": z, "max": umax, "first_harmonic": uamp, "linear": u_linear},
