@@ -126,11 +126,18 @@ def wall_loads(gauges: xr.Dataset, t, win, omega: float, k: float, d: float, sta
     zs = np.array([gauges[v].attrs["gauge_z"] for v in names])
     pressures = np.column_stack([gauges[v].values for v in names])
     _, pa, *_ = _two_harmonics(t[win], pressures[win], omega)
-    p_lin = rho_g * standing * np.cosh(k * zs) / np.cosh(k * d)
-    for z, amp, ref in zip(zs, pa, p_lin, strict=True):
-        out[f"wall_pressure_amplitude_z{z:.2f}"] = metric(
-            float(amp), float(ref), "Pa", f"period-T amplitude on the wall at z = {z:.2f} m; "
-            "linear theory for the fitted standing amplitude")
+
+    def linear_pressure(amplitude: float, wavenumber: float) -> np.ndarray:
+        """rho g A cosh(kz) / cosh(kd) at the gauges' heights."""
+        return rho_g * amplitude * np.cosh(wavenumber * zs) / np.cosh(wavenumber * d)
+
+    def pressure_metrics(key: str, reference: np.ndarray, note: str) -> None:
+        for z, amp, ref in zip(zs, pa, reference, strict=True):
+            out[key.format(z=z)] = metric(float(amp), float(ref), "Pa", note.format(z=z))
+
+    pressure_metrics("wall_pressure_amplitude_z{z:.2f}", linear_pressure(standing, k),
+                     "period-T amplitude on the wall at z = {z:.2f} m; linear theory for the "
+                     "fitted standing amplitude")
     fx = gauges["f_wall_fx"].values
     mo = gauges["f_wall_m"].values
     mean, fa, *_ = _two_harmonics(t[win], np.column_stack([fx, mo])[win], omega)
@@ -153,17 +160,12 @@ def wall_loads(gauges: xr.Dataset, t, win, omega: float, k: float, d: float, sta
                                                   "linear theory for the run-up's amplitude")
     out["wall_moment_amplitude_vs_runup"] = metric(float(fa[1]), at_wall * moment, "N m/m",
                                                    "linear theory for the run-up's amplitude")
-    for z, amp in zip(zs, pa, strict=True):
-        out[f"wall_pressure_amplitude_z{z:.2f}_vs_runup"] = metric(
-            float(amp), float(rho_g * at_wall * np.cosh(k * z) / np.cosh(k * d)), "Pa",
-            "linear theory for the run-up's amplitude")
+    pressure_metrics("wall_pressure_amplitude_z{z:.2f}_vs_runup", linear_pressure(at_wall, k),
+                     "linear theory for the run-up's amplitude")
     if math.isfinite(k_formed):
-        for z, amp in zip(zs, pa, strict=True):
-            out[f"pressure_profile_z{z:.2f}_formed_k"] = metric(
-                float(amp),
-                float(rho_g * at_wall * np.cosh(k_formed * z) / np.cosh(k_formed * d)), "Pa",
-                "linear theory for the run-up's amplitude at the wave number of the wave "
-                "length formed")
+        pressure_metrics("pressure_profile_z{z:.2f}_formed_k", linear_pressure(at_wall, k_formed),
+                         "linear theory for the run-up's amplitude at the wave number of the "
+                         "wave length formed")
     out["wall_force_mean"] = metric(float(abs(mean[0])), rho_g * d * d / 2, "N/m",
                                     "the window's mean horizontal force; reference the still "
                                     "water's rho g d^2 / 2 (the difference: the waves' mean)")
