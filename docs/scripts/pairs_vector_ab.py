@@ -9,7 +9,6 @@ the candidates within the support take the terms from it in the same order as to
 sums are the same to the bit. It is pairs_once.py's source with that loop put in, compiled
 from a temporary folder; the script checks the bits and that the variant's loop is packed.
 """
-import importlib.util
 import re
 import sys
 import tempfile
@@ -17,6 +16,7 @@ from pathlib import Path
 
 import numba
 import numpy as np
+from pairs_tiles_ab import load  # its sibling here: a module's source compiled from a folder
 
 from csph_cli.model.pairs_once import ACC_ROWS
 from csph_cli.workflows import bench
@@ -88,16 +88,7 @@ def variant_source(source: str) -> str:
                  "cell_pairs_once(S, prm, cstart, acc, ix, iz, consts, scratch[0])\n", out)
     out = out.replace("@kernel\ndef cell_pairs_once", GEOMETRY.lstrip("\n") + "@kernel\n"
                       "def cell_pairs_once")
-    return out.replace("from .", "from csph_cli.model.")
-
-
-def load(name: str, source: str, folder: Path):
-    path = folder / f"{name}.py"
-    path.write_text(source)
-    spec = importlib.util.spec_from_file_location(name, path)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return out
 
 
 def packed_ops(dispatcher) -> int:
@@ -127,8 +118,7 @@ def main(threads: int) -> None:
     numba.set_num_threads(threads)
     source = (ROOT / MODULE).read_text()
     with tempfile.TemporaryDirectory() as folder:
-        today = load("pairs_once_today", source.replace("from .", "from csph_cli.model."),
-                     Path(folder))
+        today = load("pairs_once_today", source, Path(folder))
         blocked = load("pairs_once_blocked", variant_source(source), Path(folder))
         for size in (20000, 100000):
             one_size(size, threads, today, blocked)
