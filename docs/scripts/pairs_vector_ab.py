@@ -9,6 +9,7 @@ the candidates within the support take the terms from it in the same order as to
 sums are the same to the bit. It is pairs_once.py's source with that loop put in, compiled
 from a temporary folder; the script checks the bits and that the variant's loop is packed.
 """
+import importlib.util
 import re
 import sys
 import tempfile
@@ -16,11 +17,20 @@ from pathlib import Path
 
 import numba
 import numpy as np
-from pairs_tiles_ab import load  # its sibling here: a module's source compiled from a folder
 
 from csph_cli.model.pairs_once import ACC_ROWS
 from csph_cli.workflows import bench
 
+
+def _sibling(name: str):
+    """A script beside this one, by its path (the folder is not a package nor on sys.path)."""
+    spec = importlib.util.spec_from_file_location(name, Path(__file__).with_name(f"{name}.py"))
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+load = _sibling("pairs_tiles_ab").load  # a module's source compiled from a temporary folder
 ROOT = Path(__file__).resolve().parents[2]
 MODULE = "csph_cli/model/pairs_once.py"
 BLOCK = 64
