@@ -311,3 +311,34 @@ def test_the_domain_box_holds_the_paddle_at_its_furthest_excursion(kind):
         reach *= (S[ZR, face].max() - model.paddle.hinge_z) / model.paddle.arm
     assert S[X, face].min() == pytest.approx(-reach - behind, abs=0.02 * reach)
     assert S[X, face].min() > prm[pm.XMIN]
+
+
+def test_the_bed_layer_budget_splits_the_edge_ratio(tmp_path):
+    """`csph validate streaming`'s account of a bed_layer run: on stations laid as a standing
+    wave's (|U| 0.97 of linear theory's, the imposed streaming 0.9 of Longuet-Higgins', the band
+    holding 0.8 of it, NaN stations over the structure left out) each factor comes back, and
+    their product with the edge row's is the edge row's ratio."""
+    from csph_cli.analysis.theory import standing_wave_bed_streaming
+    from csph_cli.workflows.validate import streaming as vs
+
+    k, omega, a = wavenumber(vs.PERIOD, vs.DEPTH), 2 * np.pi / vs.PERIOD, 0.05
+    x = np.arange(-0.15, vs.WALL + 0.3, 0.02)
+    xw = vs.WALL - x
+    amp = 0.97 * a * omega / np.sinh(k * vs.DEPTH) * np.abs(np.sin(k * xw))
+    imposed = -0.9 * standing_wave_bed_streaming(xw, a, vs.PERIOD, vs.DEPTH)  # the flume's u
+    band = 0.8 * imposed + 0.002
+    bad = x > vs.WALL
+    rows = ["x_m,amplitude_m_s,phase_rad,band_mean_m_s,edge_streaming_m_s,held_m_s2"]
+    for i in range(x.size):
+        vals = (amp[i], 0.0, band[i], imposed[i], 0.0) if not bad[i] else (np.nan,) * 5
+        rows.append(",".join(f"{v:.12g}" for v in (x[i], *vals)))
+    (tmp_path / "bed_layer.csv").write_text("\n".join(rows) + "\n")
+    lh = -0.375 * a ** 2 * omega * k / np.sinh(k * vs.DEPTH) ** 2
+    edge = 0.7 * lh
+    b = vs.bed_layer_budget(tmp_path, a, edge)
+    assert b["imposed_over_theory"] == pytest.approx(0.9, rel=1e-6)
+    assert b["band_over_imposed"] == pytest.approx(0.8, rel=1e-6)
+    assert b["band_U_over_linear"] == pytest.approx(0.97, rel=1e-6)
+    product = b["imposed_over_theory"] * b["band_over_imposed"] * b["edge_over_band"]
+    assert product == pytest.approx(edge / lh, rel=1e-9)
+    assert vs.bed_layer_budget(tmp_path / "absent", a, edge) is None

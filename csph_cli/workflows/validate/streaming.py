@@ -102,6 +102,35 @@ def best_wavenumber(xw: np.ndarray, u: np.ndarray, k: float) -> float:
     return best
 
 
+def bed_layer_budget(run_dir: Path, a: float, edge_A: float) -> dict | None:
+    """Where the edge row's shortfall against Longuet-Higgins lies, on a run with
+    `sph.bed_layer` (its bed_layer.csv: the last window's stations): the edge streaming that the
+    treatment imposed from the band's own oscillation, and the band's mean, each projected on
+    sin(2 k x_w) over the wave length before the wall as the rows are, against the theory for
+    the measured a and against each other; and the band's orbital amplitude |U| against linear
+    theory's a omega / sinh(kd) |sin k x_w|. None without the file."""
+    path = run_dir / "bed_layer.csv"
+    if not path.exists():
+        return None
+    k = theory.wavenumber(PERIOD, DEPTH)
+    omega = 2 * math.pi / PERIOD
+    table = np.genfromtxt(path, delimiter=",", names=True)
+    x = table["x_m"]
+    region = (x < WALL) & (x > WALL - 2 * math.pi / k)
+    xw = WALL - x[region]
+    imposed = fit_row(xw, seaward(table["edge_streaming_m_s"][region]), 2 * k)[0]
+    band = fit_row(xw, seaward(table["band_mean_m_s"][region]), 2 * k)[0]
+    lh = -0.375 * omega * k / math.sinh(k * DEPTH) ** 2 * a ** 2
+    shape = np.abs(np.sin(k * xw))
+    amp = table["amplitude_m_s"][region]
+    ok = np.isfinite(amp)
+    linear = a * omega / math.sinh(k * DEPTH)
+    return {"A_imposed": imposed, "A_band": band, "imposed_over_theory": imposed / lh,
+            "band_over_imposed": band / imposed, "edge_over_band": edge_A / band,
+            "band_U_over_linear": float(np.sum(amp[ok] * shape[ok]) / np.sum(shape[ok] ** 2))
+            / linear}
+
+
 def measure(run_dir: Path) -> dict:
     """The bed streaming of one finished run against the theory."""
     k = theory.wavenumber(PERIOD, DEPTH)
@@ -137,6 +166,7 @@ def measure(run_dir: Path) -> dict:
             "periods": n, "window_s": [t_lo, t_hi], "a_measured": stand["a"], "Kr": stand["Kr"],
             "A_theory_measured_a": theory_amp * stand["a"] ** 2,
             "A_theory_target": theory_amp * HEIGHT ** 2, "rows": rows, "edge": best,
+            "bed_layer": bed_layer_budget(run_dir, stand["a"], best["A"]),
             "x_from_wall": xw.tolist(), "quarter_L": L / 4}
 
 
@@ -172,6 +202,23 @@ def figure_of(results: list[dict], out: Path) -> str:
     return "bed_streaming.png"
 
 
+def budget_lines(results: list[dict]) -> list[str]:
+    """The report's account of the edge row's ratio on runs with `sph.bed_layer`: the product
+    of what the band's oscillation asks (imposed / LH), what the band holds of it, and what the
+    edge row carries of the band's mean."""
+    lines = []
+    for m in results:
+        b = m.get("bed_layer")
+        if b:
+            lines.append(
+                f"- {m['scheme']}, dx {m['spacing']}: the edge streaming imposed from the "
+                f"band's oscillation {b['imposed_over_theory']:.3f} of Longuet-Higgins (a); the "
+                f"band's mean {b['band_over_imposed']:.3f} of it; the edge row "
+                f"{b['edge_over_band']:.3f} of the band's mean; the band's |U| "
+                f"{b['band_U_over_linear']:.3f} of linear theory's for the measured a.")
+    return lines + [""] if lines else []
+
+
 def run_streaming(out: Path, schemes=("paper", "modern"), spacing: float | None = None,
                   runs: list[Path] | None = None, progress: bool = False, echo=print,
                   sph: dict | None = None) -> dict:
@@ -203,6 +250,7 @@ def run_streaming(out: Path, schemes=("paper", "modern"), spacing: float | None 
         "antinodes, as the theory). "
         "A / LH (a): against the theory with the measured standing amplitude; (H): with the "
         "target's. SE: the spread of the period-by-period fits / sqrt(N).", "",
+        *budget_lines(results),
         f"![bed streaming]({fig})", ""]))
     echo(text_table(HEADER, rows))
     return data
