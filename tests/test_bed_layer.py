@@ -136,6 +136,72 @@ def test_the_callback_imposes_the_streaming_of_the_oscillation_it_samples():
     assert np.all(moved[fluid & ~band] == 0.0)
 
 
+def _face_case(slope="2:1", faces=True):
+    return case_from_dict({
+        "name": "f", "fluid": {"spacing": 0.02, "depth": 0.3},
+        "geometry": {"walls": [[[-0.1, 0.0], [3.0, 0.0]]],
+                     "wavemaker": {"type": "flap", "x": 0.0, "top_z": 0.6, "period": 2.41,
+                                   "height": 0.06},
+                     "breakwater": {"toe_x": 2.0, "slope": slope, "crest_z": 0.6}},
+        "time": {"end": 1.0},
+        "sph": {"mdbc_velocity": "free_slip", "bed_layer": {"faces": faces}}})
+
+
+def test_face_stations_lie_on_the_face_below_the_troughs():
+    """`bed_layer.faces`: on a 2:1 face the stations wholly on it, from the toe to where the bed
+    reaches the still level less the wave height, take part with the face's slope and a band as
+    deep across the face as over the bed; the toe's corner station and the crest none; without
+    `faces` the bed alone, as before."""
+    case = _face_case()
+    scene = build_scene(case)
+    cb = BedStreaming(build_model(case, scene), bed_layer_of(case, scene))
+    face = cb.slope != 0.0
+    assert face.any()
+    assert np.all(cb.slope[face] == pytest.approx(0.5, rel=1e-9))
+    assert np.all(cb.x[face] - 0.5 * cb.width >= 2.0 - 1e-9)
+    assert np.all(cb.bed[face] + 0.25 * cb.width < 0.3 - 0.06)
+    assert cb.x[face].max() + 0.5 * cb.width > 2.0 + 2 * (0.24 - 0.5 * 0.02) - 2 * cb.width
+    depth_across = (cb.band_top[face] - cb.bed[face]) / cb.secant[face]
+    assert np.allclose(depth_across, 2.0 * 0.02, rtol=1e-12)
+    assert np.allclose(cb.tx[face] ** 2 + cb.tz[face] ** 2, 1.0)
+    off = BedStreaming(build_model(_face_case(faces=False), scene),
+                       bed_layer_of(_face_case(faces=False), scene))
+    assert np.all(off.slope == 0.0)
+    assert np.array_equal(np.isfinite(off.band_top), np.isfinite(cb.band_top) & ~face)
+
+
+def test_on_a_face_the_streaming_is_the_velocity_along_it():
+    """Every fluid particle moving along the face's tangent at V = U cos(omega t - k x) + m0:
+    the face's stations read U and m0, impose (3/4) U^2 (k / sec) / omega, the wave's
+    streaming along a path sec = sqrt(1 + slope^2) longer, and move the band along the face."""
+    case = _face_case()
+    scene = build_scene(case)
+    model = build_model(case, scene)
+    spec = bed_layer_of(case, scene)
+    cb = BedStreaming(model, spec)
+    S = model.S
+    fluid = S[st.KIND] == st.FLUID
+    face = cb.slope != 0.0
+    tx, tz = cb.tx[face][0], cb.tz[face][0]
+    k, omega, big_u, m0 = spec.wavenumber, spec.omega, 0.1, -0.003
+    for i in range(cb.n_samples):
+        v = big_u * np.cos(omega * i * cb.interval - k * S[st.X, fluid]) + m0
+        S[st.U, fluid], S[st.W, fluid] = v * tx, v * tz
+        before_u, before_w = S[st.U].copy(), S[st.W].copy()
+        cb(SimpleNamespace(model=model))
+    amp, mean, target = cb.last
+    inner = face & np.isfinite(target)
+    assert inner.sum() >= 5
+    assert np.allclose(np.abs(amp[inner]), big_u, rtol=0.02)
+    assert np.allclose(mean[inner], m0, atol=2e-4 * big_u)
+    us = 0.75 * big_u ** 2 * (k / cb.secant[inner]) / omega
+    assert np.allclose(target[inner], us, rtol=0.03)
+    du, dw = S[st.U] - before_u, S[st.W] - before_w
+    moved = fluid & (np.abs(dw) > 0)
+    assert moved.any()
+    assert np.allclose(dw[moved], du[moved] * tz / tx, rtol=1e-9)
+
+
 def test_a_checkpoint_keeps_the_window():
     case = _wave_case()
     scene = build_scene(case)

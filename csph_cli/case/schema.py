@@ -272,6 +272,9 @@ class BedLayer(_Model):
     thickness: Annotated[float, Strict(), Field(gt=0, le=10)] = 2.0
     relaxation: Annotated[float, Strict(), Field(gt=0, le=100)] = 0.25  # periods
     window: Annotated[int, Strict(), Field(ge=1, le=20)] = 1  # periods of each demodulation
+    # also along sloped faces (a breakwater's, a beach drawn as a wall line) below the wave's
+    # troughs (the still level less the wave height), the velocity along the face
+    faces: Annotated[bool, Strict()] = False
 
 
 class _SPHRules(_Model):

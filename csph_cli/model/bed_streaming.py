@@ -1,7 +1,8 @@
 """The bed's Stokes layer, too thin for any spacing, stood in for by its effect on the mean flow
 (`sph.bed_layer`): over a free-slip bed, the near-bed band's mean velocity is relaxed towards
 the steady streaming that a laminar Stokes layer drives at its edge (Longuet-Higgins 1953),
-computed from the band's own oscillation. docs/theory/bed-layer.md gives the formula and its
+computed from the band's own oscillation; along a sloped face, optionally, the velocity along
+it. docs/theory/bed-layer.md gives the formula and its
 limits."""
 
 import math
@@ -9,23 +10,28 @@ import math
 import numpy as np
 
 from .jit import kernel, parallel, prange, serial
-from .state import FLUID, KIND, U, X, Z
+from .state import FLUID, KIND, U, W, X, Z
 
 
 @kernel
-def band_station(S, i, x0, width, band_top):
-    """The station whose band fluid particle i is in, or -1."""
+def band_station(S, i, x0, width, band_top, band_slope):
+    """The station whose band fluid particle i is in, or -1: below the station's top line,
+    band_top at the station's centre rising at band_slope (0 over a flat bed; a sloped face's
+    slope, the top then the face's line raised by the band's thickness across it)."""
     j = int(math.floor((S[X, i] - x0) / width))
-    if 0 <= j < band_top.shape[0] and S[Z, i] < band_top[j]:
-        return j
+    if 0 <= j < band_top.shape[0]:
+        top = band_top[j] + band_slope[j] * (S[X, i] - (x0 + (j + 0.5) * width))
+        if S[Z, i] < top:
+            return j
     return -1
 
 
 @serial
-def sample_bed_band(S, n, x0, width, band_top, sum_u, count):
-    """Per station (width `width` from x0), the sum and the count of u over the fluid particles
-    below the station's band_top (the bed plus the band's thickness). Serial: it scatters into
-    shared stations, once per sample."""
+def sample_bed_band(S, n, x0, width, band_top, band_slope, tx, tz, sum_u, count):
+    """Per station (width `width` from x0), the sum and the count of the velocity along the bed,
+    u tx + w tz ((tx, tz) the station's unit tangent; (1, 0) over a flat bed), over the fluid
+    particles in the station's band. Serial: it scatters into shared stations, once per
+    sample."""
     nst = sum_u.shape[0]
     for j in range(nst):
         sum_u[j] = 0.0
@@ -33,22 +39,30 @@ def sample_bed_band(S, n, x0, width, band_top, sum_u, count):
     for i in range(n):
         if S[KIND, i] != FLUID:
             continue
-        j = band_station(S, i, x0, width, band_top)
+        j = band_station(S, i, x0, width, band_top, band_slope)
         if j >= 0:
-            sum_u[j] += S[U, i]
+            if tz[j] == 0.0:
+                sum_u[j] += S[U, i]
+            else:
+                sum_u[j] += S[U, i] * tx[j] + S[W, i] * tz[j]
             count[j] += 1.0
 
 
 @parallel
-def nudge_bed_band(S, n, x0, width, band_top, du):
-    """u += du[station] for every fluid particle in a station's band: the relaxation's impulse
-    over one sampling interval (no race: each particle writes only its own u)."""
+def nudge_bed_band(S, n, x0, width, band_top, band_slope, tx, tz, du):
+    """The velocity along the bed += du[station] for every fluid particle in a station's band:
+    the relaxation's impulse over one sampling interval (no race: each particle writes only its
+    own velocity)."""
     for i in prange(n):
         if S[KIND, i] != FLUID:
             continue
-        j = band_station(S, i, x0, width, band_top)
+        j = band_station(S, i, x0, width, band_top, band_slope)
         if j >= 0:
-            S[U, i] += du[j]
+            if tz[j] == 0.0:
+                S[U, i] += du[j]
+            else:
+                S[U, i] += du[j] * tx[j]
+                S[W, i] += du[j] * tz[j]
 
 
 def edge_streaming(amplitude: np.ndarray, gradient: np.ndarray, omega: float) -> np.ndarray:

@@ -102,4 +102,5 @@ def bed_layer_of(case: Case, scene: Scene) -> BedLayerSpec | None:
     return BedLayerSpec(omega=omega, wavenumber=k, x0=x0, x1=x1, bed_z=bed_z,
                         bed_level=scene.bed_level, spacing=scene.spacing,
                         thickness=bl.thickness * scene.spacing, relaxation=bl.relaxation,
-                        window=bl.window, period_length=period_length)
+                        window=bl.window, period_length=period_length, faces=bl.faces,
+                        face_top=scene.still_level - scene.wave_height)

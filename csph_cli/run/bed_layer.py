@@ -27,6 +27,28 @@ class BedLayerSpec:
     relaxation: float  # periods
     window: int  # periods of each demodulation
     period_length: float | None  # the flume's period where it is periodic in x
+    faces: bool = False  # also along sloped faces, below face_top
+    face_top: float = -math.inf  # a face station's bed stays below this (the wave's troughs)
+
+
+def face_stations(x, width, bed, flat, spec: BedLayerSpec):
+    """(face, slope) per station: a station on a sloped face lies wholly on one straight piece
+    of it (the bed's slope the same over its two halves, a corner at a toe or a crest taking no
+    part), above the flat bed and below face_top, its slope no steeper than MAX_FACE_SLOPE."""
+    half = 0.5 * width
+    left = np.array([spec.bed_level(float(xi - half)) for xi in x])
+    right = np.array([spec.bed_level(float(xi + half)) for xi in x])
+    s_left, s_right = (bed - left) / half, (right - bed) / half
+    slope = 0.5 * (s_left + s_right)
+    face = (~flat & (np.abs(s_left - s_right) <= 1e-6 * np.maximum(1.0, np.abs(slope)))
+            & (np.abs(slope) > 1e-6) & (np.abs(slope) <= MAX_FACE_SLOPE)
+            & (np.minimum(left, right) > spec.bed_z) & (np.maximum(left, right) < spec.face_top))
+    return face, np.where(face, slope, 0.0)
+
+
+# the steepest face a station takes (1:4, about 76 degrees): steeper ones are walls, whose few
+# stations a spacing apart in x the fit could not read
+MAX_FACE_SLOPE = 4.0
 
 
 class BedStreaming(Callback):
@@ -61,8 +83,17 @@ class BedStreaming(Callback):
         self.x = spec.x0 + (np.arange(nst) + 0.5) * self.width
         bed = np.array([spec.bed_level(float(x)) for x in self.x])
         flat = np.abs(bed - spec.bed_z) <= 0.5 * spec.spacing
-        # stations over a slope or a structure take no part (the formula is a flat bed's)
-        self.band_top = np.where(flat, spec.bed_z + spec.thickness, -np.inf)
+        face, slope = (face_stations(self.x, self.width, bed, flat, spec) if spec.faces
+                       else (np.zeros(nst, dtype=bool), np.zeros(nst)))
+        secant = np.sqrt(1.0 + slope * slope)
+        # stations over anything else (a vertical face, a crest, the corner at a toe) take no
+        # part; over a face the band is `thickness` deep across it
+        self.band_top = np.where(flat, spec.bed_z + spec.thickness,
+                                 np.where(face, bed + spec.thickness * secant, -np.inf))
+        self.bed, self.slope = bed, slope
+        self.tx, self.tz, self.secant = 1.0 / secant, slope / secant, secant
+        # the fits run over each part of the bed alone: U turns with the bed at a toe
+        self.parts = [part for part in (flat, face) if part.any()]
         self.n_samples = self.samples_per_period * spec.window
         self.ring = np.full((self.n_samples, nst), np.nan)
         self.taken = 0
@@ -77,7 +108,8 @@ class BedStreaming(Callback):
 
     def __call__(self, sim) -> None:
         m, spec = self.model, self.spec
-        sample_bed_band(m.S, m.n, spec.x0, self.width, self.band_top, self._sum, self._count)
+        sample_bed_band(m.S, m.n, spec.x0, self.width, self.band_top, self.slope, self.tx,
+                        self.tz, self._sum, self._count)
         with np.errstate(invalid="ignore", divide="ignore"):
             self.ring[self.taken % self.n_samples] = self._sum / self._count
         self.taken += 1
@@ -99,17 +131,22 @@ class BedStreaming(Callback):
         now = rest[-self.samples_per_period // 4:].mean(axis=0)
         # U, the mean now and the window's mean, smoothed by one fit over the valid stations
         fields = np.where(valid[:, None], np.column_stack([first, now, u.mean(axis=0)]), np.nan)
-        value, slope = local_fit(self.x, fields, valid.astype(float), self.half_width,
-                                 spec.period_length)
+        value = np.full(fields.shape, np.nan, dtype=complex)
+        slope = np.full(fields.shape, np.nan, dtype=complex)
+        for part in self.parts:
+            v, d = local_fit(self.x, fields, (valid & part).astype(float), self.half_width,
+                             spec.period_length)
+            value[part], slope[part] = v[part], d[part]
         amp, now, mean = value[:, 0], value[:, 1].real, value[:, 2].real
-        slope = slope[:, 0]
+        slope = slope[:, 0] / self.secant  # d/ds along the bed from d/dx
         target = edge_streaming(amp, slope, spec.omega)
         ok = np.isfinite(target) & np.isfinite(now) & (self.band_top > -np.inf)
         tau = spec.relaxation * 2.0 * math.pi / spec.omega
         error = np.where(ok, target - now, 0.0)
         self.held += error * self.interval / (self.INTEGRAL_TIME * tau) ** 2
         du = np.where(ok, error / tau + self.held, 0.0) * self.interval
-        nudge_bed_band(m.S, m.n, spec.x0, self.width, self.band_top, du)
+        nudge_bed_band(m.S, m.n, spec.x0, self.width, self.band_top, self.slope, self.tx,
+                       self.tz, du)
         self.last = (amp, mean, np.where(ok, target, np.nan))
         if ok.any():
             self.history.append((sim.model.t, float(mean[ok].mean()), float(target[ok].mean()),
@@ -135,9 +172,12 @@ class BedStreaming(Callback):
         if self.out is None or self.last is None:
             return
         amp, mean, target = self.last
-        rows = ["x_m,amplitude_m_s,phase_rad,band_mean_m_s,edge_streaming_m_s,held_m_s2"]
-        for x, a, mu, us, f in zip(self.x, amp, mean, target, self.held, strict=True):
-            rows.append(f"{x:.6g},{abs(a):.6g},{np.angle(a):.6g},{mu:.6g},{us:.6g},{f:.6g}")
+        rows = ["x_m,amplitude_m_s,phase_rad,band_mean_m_s,edge_streaming_m_s,held_m_s2,bed_m,"
+                "slope"]
+        for x, a, mu, us, f, b, s in zip(self.x, amp, mean, target, self.held, self.bed,
+                                         self.slope, strict=True):
+            rows.append(f"{x:.6g},{abs(a):.6g},{np.angle(a):.6g},{mu:.6g},{us:.6g},{f:.6g},"
+                        f"{b:.6g},{s:.6g}")
         (self.out / "bed_layer.csv").write_text("\n".join(rows) + "\n")
         lines = ["t_s,band_mean_m_s,edge_streaming_m_s,held_m_s2"]
         lines += [f"{t:.6g},{mu:.6g},{us:.6g},{f:.6g}" for t, mu, us, f in self.history]
