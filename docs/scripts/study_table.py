@@ -2,7 +2,8 @@
 the time-mean speed of the mean flow over the last 1.2 m before the toe, mid-flume (x 1-6 m) and
 over the face's first 0.6 m, the same in the lowest row of cells, the toe's main cell and the
 secondary-cell verdict with their t against the family-wise threshold, and where the run has a
-bed layer, its band's mean against its target from x = 1 m to the toe. Usage:
+bed layer, its band's mean against its target from x = 1 m to the toe (and on the face, where
+`bed_layer.faces` put stations there). Usage:
     .venv/bin/python docs/scripts/study_table.py runs/study_bed_dx0.02
 """
 import json
@@ -29,15 +30,21 @@ def region_speed(ds, x0, x1, bed_only=False):
     return 1e3 * float(np.mean(values)) if values else float("nan")
 
 
-def band_against_target(run: Path, x0: float, x1: float) -> tuple[float, float]:
-    """bed_layer.csv over x0 <= x < x1: the band's mean fitted to its target (least squares
-    through 0) and the target's rms (mm/s); NaN without a bed layer."""
+def band_against_target(run: Path, x0: float, x1: float,
+                        face: bool = False) -> tuple[float, float]:
+    """bed_layer.csv over x0 <= x < x1 (face: its stations on a sloped face alone, with
+    `bed_layer.faces`): the band's mean fitted to its target (least squares through 0) and the
+    target's rms (mm/s); NaN without a bed layer."""
     path = run / "bed_layer.csv"
     if not path.exists():
         return float("nan"), float("nan")
     d = np.genfromtxt(path, delimiter=",", names=True)
+    if face and "slope" not in d.dtype.names:
+        return float("nan"), float("nan")
     ok = (np.isfinite(d["edge_streaming_m_s"]) & np.isfinite(d["band_mean_m_s"])
           & (d["x_m"] >= x0) & (d["x_m"] < x1))
+    if face:
+        ok &= d["slope"] != 0.0
     target, band = d["edge_streaming_m_s"][ok], d["band_mean_m_s"][ok]
     if not ok.any():
         return float("nan"), float("nan")
@@ -60,6 +67,7 @@ def summarise(run: Path) -> dict:
         out[f"speed_{name}"] = region_speed(ds, x0, x1)
         out[f"bed_{name}"] = region_speed(ds, x0, x1, bed_only=True)
     out["band_fit"], out["target_rms"] = band_against_target(run, 1.0, toe)
+    out["face_fit"], out["face_rms"] = band_against_target(run, toe, toe + 2.0, face=True)
     out["main"] = (f"{main.get('rotation')} {main.get('distance_from_toe', float('nan')):.2f} m, "
                    f"z {main.get('z', float('nan')):.2f}, t {main.get('t', float('nan')):.1f}"
                    if main else "-")
@@ -74,13 +82,15 @@ def main(folder: str) -> None:
             if (p / "streaming.json").exists()]
     print("| run | mean speed, last 1.2 m / mid-flume / face 0.6 m (mm/s) "
           "| lowest wet cells, the same | bed layer at the end: band / target, target rms (mm/s) "
+          "| the same on the face "
           "| extrema found (t_crit) "
           "| toe's main cell | secondary at the toe |")
-    print("|---|---|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|---|")
     for r in rows:
         print(f"| {r['run']} | {r['speed_toe']:.2f} / {r['speed_mid']:.2f} / {r['speed_face']:.2f} "
               f"| {r['bed_toe']:.2f} / {r['bed_mid']:.2f} / {r['bed_face']:.2f} "
               f"| {r['band_fit']:.2f}, {r['target_rms']:.1f} "
+              f"| {r['face_fit']:.2f}, {r['face_rms']:.1f} "
               f"| {r['found']} of {r['extrema']} ({r['t_crit']:.2f}) | {r['main']} "
               f"| {r['secondary']} |")
 
