@@ -202,6 +202,36 @@ def test_on_a_face_the_streaming_is_the_velocity_along_it():
     assert np.allclose(dw[moved], du[moved] * tz / tx, rtol=1e-9)
 
 
+def test_a_face_where_the_wave_steepens_takes_no_part():
+    """A face's station takes part only while the orbit's excursion is short beside the length
+    that U changes over, |dU/ds| / omega <= MAX_FACE_EXCURSION: U growing up the face at
+    2 / s in x (0.69 omega along it) imposes nothing there, at 0.2 / s what the formula asks."""
+    case = _face_case()
+    scene = build_scene(case)
+    spec = bed_layer_of(case, scene)
+    for growth, imposed in ((2.0, False), (0.2, True)):
+        model = build_model(case, scene)
+        cb = BedStreaming(model, spec)
+        S = model.S
+        fluid = S[st.KIND] == st.FLUID
+        face = cb.slope != 0.0
+        tx, tz = cb.tx[face][0], cb.tz[face][0]
+        for i in range(cb.n_samples):
+            amp = 0.1 + growth * np.clip(S[st.X, fluid] - 2.0, 0.0, None)
+            v = amp * np.cos(spec.omega * i * cb.interval)
+            S[st.U, fluid], S[st.W, fluid] = v * tx, v * tz
+            cb(SimpleNamespace(model=model))
+        amp, _, target = cb.last
+        inner = face & np.isfinite(np.abs(amp))
+        assert inner.sum() >= 5
+        if imposed:
+            grad = growth / cb.secant[inner]
+            expected = -0.75 / spec.omega * np.abs(amp[inner]) * grad
+            assert np.allclose(target[inner], expected, rtol=0.02)
+        else:
+            assert np.all(np.isnan(target[inner]))
+
+
 def test_a_checkpoint_keeps_the_window():
     case = _wave_case()
     scene = build_scene(case)

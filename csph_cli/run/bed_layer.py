@@ -67,6 +67,9 @@ class BedStreaming(Callback):
 
     # the held part's time over the relaxation's (docs/theory/bed-layer.md: a model of the loop)
     INTEGRAL_TIME = 3.0
+    # the largest |dU/ds| / omega at which a face's station takes part (the study's standing
+    # wave over the flat bed: U0 k / omega = 0.15); the flat bed's stations are not cut
+    MAX_FACE_EXCURSION = 0.3
 
     stateful = True
     samples_per_period = 32
@@ -90,7 +93,7 @@ class BedStreaming(Callback):
         # part; over a face the band is `thickness` deep across it
         self.band_top = np.where(flat, spec.bed_z + spec.thickness,
                                  np.where(face, bed + spec.thickness * secant, -np.inf))
-        self.bed, self.slope = bed, slope
+        self.bed, self.slope, self.face = bed, slope, face
         self.tx, self.tz, self.secant = 1.0 / secant, slope / secant, secant
         # the fits run over each part of the bed alone: U turns with the bed at a toe
         self.parts = [part for part in (flat, face) if part.any()]
@@ -140,7 +143,10 @@ class BedStreaming(Callback):
         amp, now, mean = value[:, 0], value[:, 1].real, value[:, 2].real
         slope = slope[:, 0] / self.secant  # d/ds along the bed from d/dx
         target = edge_streaming(amp, slope, spec.omega)
-        ok = np.isfinite(target) & np.isfinite(now) & (self.band_top > -np.inf)
+        # the formula is the first term in the orbit's excursion over the length that U changes
+        # over, |dU/ds| / omega: where the wave steepens up a face it takes no part
+        steep = self.face & (np.abs(slope) / spec.omega > self.MAX_FACE_EXCURSION)
+        ok = np.isfinite(target) & np.isfinite(now) & (self.band_top > -np.inf) & ~steep
         tau = spec.relaxation * 2.0 * math.pi / spec.omega
         error = np.where(ok, target - now, 0.0)
         self.held += error * self.interval / (self.INTEGRAL_TIME * tau) ** 2
