@@ -46,8 +46,8 @@ def face_stations(x, width, bed, flat, spec: BedLayerSpec):
     return face, np.where(face, slope, 0.0)
 
 
-# the steepest face a station takes (1:4, about 76 degrees): steeper ones are walls, whose few
-# stations a spacing apart in x the fit could not read
+# the steepest face a station takes (1:4 horizontal:vertical, about 76 degrees): steeper ones
+# are walls, too few of whose stations, two spacings wide in x, lie along them for the fit
 MAX_FACE_SLOPE = 4.0
 
 
