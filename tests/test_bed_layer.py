@@ -104,26 +104,43 @@ def _wave_case(**sph):
         "sph": {"mdbc_velocity": "free_slip", "bed_layer": sph}})
 
 
-def test_the_callback_imposes_the_streaming_of_the_oscillation_it_samples():
-    """The band's particles given u = U cos(omega t - k x) + m0 at every sample: after one
-    window the callback finds U's amplitude and phase, m0, and (3/4) U^2 k / omega, and moves
-    the band's u by (u_s - m0) (dt / tau + dt^2 / tau_i^2) (its first relaxation and held
-    parts); particles above the band are left alone."""
-    case = _wave_case(window=1, relaxation=2.0)
+def _fed_one_window(case, velocity, along_face=False):
+    """The bed-layer callback of `case`, fed one window of samples in which every fluid particle
+    moves at velocity(t, x) along the bed (u alone) or, along_face, along the first face
+    station's tangent; (cb, model, spec, u and w as the last sample set them)."""
     scene = build_scene(case)
     model = build_model(case, scene)
     spec = bed_layer_of(case, scene)
     cb = BedStreaming(model, spec)
     S = model.S
     fluid = S[st.KIND] == st.FLUID
+    face = cb.slope != 0.0
+    tx, tz = (cb.tx[face][0], cb.tz[face][0]) if along_face else (1.0, 0.0)
+    for i in range(cb.n_samples):
+        v = velocity(i * cb.interval, S[st.X, fluid])
+        S[st.U, fluid] = v * tx
+        if along_face:
+            S[st.W, fluid] = v * tz
+        set_u, set_w = S[st.U].copy(), S[st.W].copy()
+        cb(SimpleNamespace(model=model))
+    return cb, model, spec, set_u, set_w
+
+
+def test_the_callback_imposes_the_streaming_of_the_oscillation_it_samples():
+    """The band's particles given u = U cos(omega t - k x) + m0 at every sample: after one
+    window the callback finds U's amplitude and phase, m0, and (3/4) U^2 k / omega, and moves
+    the band's u by (u_s - m0) (dt / tau + dt^2 / tau_i^2) (its first relaxation and held
+    parts); particles above the band are left alone."""
+    case = _wave_case(window=1, relaxation=2.0)
+    big_u, m0 = 0.1, -0.003
+    spec = bed_layer_of(case, build_scene(case))
+    k, omega = spec.wavenumber, spec.omega
+    cb, model, spec, before, _ = _fed_one_window(
+        case, lambda t, x: big_u * np.cos(omega * t - k * x) + m0)
+    S = model.S
+    fluid = S[st.KIND] == st.FLUID
     band = fluid & (S[st.Z] < spec.bed_z + spec.thickness)
     assert band.sum() > 50 and (fluid & ~band).sum() > 100
-    k, omega, big_u, m0 = spec.wavenumber, spec.omega, 0.1, -0.003
-    for i in range(cb.n_samples):
-        t = i * cb.interval
-        S[st.U, fluid] = big_u * np.cos(omega * t - k * S[st.X, fluid]) + m0
-        cb(SimpleNamespace(model=model))
-        before = big_u * np.cos(omega * t - k * S[st.X]) + m0
     amp, mean, target = cb.last
     us = 0.75 * big_u ** 2 * k / omega
     assert np.allclose(np.abs(amp), big_u, rtol=0.02)
@@ -175,20 +192,15 @@ def test_on_a_face_the_streaming_is_the_velocity_along_it():
     the face's stations read U and m0, impose (3/4) U^2 (k / sec) / omega, the wave's
     streaming along a path sec = sqrt(1 + slope^2) longer, and move the band along the face."""
     case = _face_case()
-    scene = build_scene(case)
-    model = build_model(case, scene)
-    spec = bed_layer_of(case, scene)
-    cb = BedStreaming(model, spec)
+    big_u, m0 = 0.1, -0.003
+    spec = bed_layer_of(case, build_scene(case))
+    k, omega = spec.wavenumber, spec.omega
+    cb, model, _, before_u, before_w = _fed_one_window(
+        case, lambda t, x: big_u * np.cos(omega * t - k * x) + m0, along_face=True)
     S = model.S
     fluid = S[st.KIND] == st.FLUID
     face = cb.slope != 0.0
     tx, tz = cb.tx[face][0], cb.tz[face][0]
-    k, omega, big_u, m0 = spec.wavenumber, spec.omega, 0.1, -0.003
-    for i in range(cb.n_samples):
-        v = big_u * np.cos(omega * i * cb.interval - k * S[st.X, fluid]) + m0
-        S[st.U, fluid], S[st.W, fluid] = v * tx, v * tz
-        before_u, before_w = S[st.U].copy(), S[st.W].copy()
-        cb(SimpleNamespace(model=model))
     amp, mean, target = cb.last
     inner = face & np.isfinite(target)
     assert inner.sum() >= 5
@@ -207,26 +219,18 @@ def test_a_face_where_the_wave_steepens_takes_no_part():
     that U changes over, |dU/ds| / omega <= MAX_FACE_EXCURSION: U growing up the face at
     2 / s in x (0.69 omega along it) imposes nothing there, at 0.2 / s what the formula asks."""
     case = _face_case()
-    scene = build_scene(case)
-    spec = bed_layer_of(case, scene)
+    omega = bed_layer_of(case, build_scene(case)).omega
     for growth, imposed in ((2.0, False), (0.2, True)):
-        model = build_model(case, scene)
-        cb = BedStreaming(model, spec)
-        S = model.S
-        fluid = S[st.KIND] == st.FLUID
+        cb, *_ = _fed_one_window(
+            case, lambda t, x, g=growth: (0.1 + g * np.clip(x - 2.0, 0.0, None))
+            * np.cos(omega * t), along_face=True)
         face = cb.slope != 0.0
-        tx, tz = cb.tx[face][0], cb.tz[face][0]
-        for i in range(cb.n_samples):
-            amp = 0.1 + growth * np.clip(S[st.X, fluid] - 2.0, 0.0, None)
-            v = amp * np.cos(spec.omega * i * cb.interval)
-            S[st.U, fluid], S[st.W, fluid] = v * tx, v * tz
-            cb(SimpleNamespace(model=model))
         amp, _, target = cb.last
         inner = face & np.isfinite(np.abs(amp))
         assert inner.sum() >= 5
         if imposed:
             grad = growth / cb.secant[inner]
-            expected = -0.75 / spec.omega * np.abs(amp[inner]) * grad
+            expected = -0.75 / omega * np.abs(amp[inner]) * grad
             assert np.allclose(target[inner], expected, rtol=0.02)
         else:
             assert np.all(np.isnan(target[inner]))
