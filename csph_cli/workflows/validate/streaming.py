@@ -102,6 +102,13 @@ def best_wavenumber(xw: np.ndarray, u: np.ndarray, k: float) -> float:
     return best
 
 
+def longuet_higgins_A(a: float) -> float:
+    """A_LH = -(3/8) a^2 omega k / sinh^2(kd): the theory's amplitude of sin(2 k x_w) in the
+    seaward bed streaming of a standing wave of amplitude a at the study's flume."""
+    k = theory.wavenumber(PERIOD, DEPTH)
+    return -0.375 * (2 * math.pi / PERIOD) * k / math.sinh(k * DEPTH) ** 2 * a ** 2
+
+
 def bed_layer_budget(run_dir: Path, a: float, edge_A: float) -> dict | None:
     """Where the edge row's shortfall against Longuet-Higgins lies, on a run with
     `sph.bed_layer` (its bed_layer.csv: the last window's stations): the edge streaming that the
@@ -120,7 +127,7 @@ def bed_layer_budget(run_dir: Path, a: float, edge_A: float) -> dict | None:
     xw = WALL - x[region]
     imposed = fit_row(xw, seaward(table["edge_streaming_m_s"][region]), 2 * k)[0]
     band = fit_row(xw, seaward(table["band_mean_m_s"][region]), 2 * k)[0]
-    lh = -0.375 * omega * k / math.sinh(k * DEPTH) ** 2 * a ** 2
+    lh = longuet_higgins_A(a)
     shape = np.abs(np.sin(k * xw))
     amp = table["amplitude_m_s"][region]
     ok = np.isfinite(amp)
@@ -145,7 +152,6 @@ def measure(run_dir: Path) -> dict:
     region = (x < WALL) & (x > WALL - L)
     xw = WALL - x[region]
     stand = standing_amplitude(run_dir, t_lo, t_hi, k)
-    theory_amp = -0.375 * (2 * math.pi / PERIOD) * k / math.sinh(k * DEPTH) ** 2  # x a^2
     rows = []
     for j in np.flatnonzero((z > 0) & (z < NEAR_BED)):
         per = np.array([fit_row(xw, u_k[p, region, j], 2 * k) for p in range(n)])
@@ -154,8 +160,8 @@ def measure(run_dir: Path) -> dict:
         se = float(np.nanstd(per[:, 0], ddof=1) / math.sqrt(n)) if n > 1 else math.nan
         kappa = best_wavenumber(xw, mean_u, k)
         rows.append({"z": float(z[j]), "A": a_mean, "A_se": se,
-                     "ratio_measured_a": a_mean / (theory_amp * stand["a"] ** 2),
-                     "ratio_target": a_mean / (theory_amp * HEIGHT ** 2),
+                     "ratio_measured_a": a_mean / longuet_higgins_A(stand["a"]),
+                     "ratio_target": a_mean / longuet_higgins_A(HEIGHT),
                      "cell_spacing": math.pi / kappa, "cell_spacing_over_quarter_L":
                          (math.pi / kappa) / (L / 4), "u": mean_u.tolist()})
     best = max(rows, key=lambda r: abs(r["A"]) if math.isfinite(r["A"]) else -1)
@@ -164,8 +170,8 @@ def measure(run_dir: Path) -> dict:
     return {"run": str(run_dir), "scheme": label, "spacing": summary["spacing"],
             "status": summary["status"], "wall_time_s": summary["wall_time_s"],
             "periods": n, "window_s": [t_lo, t_hi], "a_measured": stand["a"], "Kr": stand["Kr"],
-            "A_theory_measured_a": theory_amp * stand["a"] ** 2,
-            "A_theory_target": theory_amp * HEIGHT ** 2, "rows": rows, "edge": best,
+            "A_theory_measured_a": longuet_higgins_A(stand["a"]),
+            "A_theory_target": longuet_higgins_A(HEIGHT), "rows": rows, "edge": best,
             "bed_layer": bed_layer_budget(run_dir, stand["a"], best["A"]),
             "x_from_wall": xw.tolist(), "quarter_L": L / 4}
 
