@@ -342,3 +342,18 @@ def test_the_bed_layer_budget_splits_the_edge_ratio(tmp_path):
     product = b["imposed_over_theory"] * b["band_over_imposed"] * b["edge_over_band"]
     assert product == pytest.approx(edge / lh, rel=1e-9)
     assert vs.bed_layer_budget(tmp_path / "absent", a, edge) is None
+    # over the streaming's window: the periods of bed_layer_periods.csv within it, averaged
+    # (0.7 and 0.9 of the streaming imposed, the mean 0.8), the period before it left out
+    lines = ["t_s,x_m,band_mean_m_s,edge_streaming_m_s"]
+    for t_end, hold in ((vs.PERIOD, 0.1), (2 * vs.PERIOD, 0.7), (3 * vs.PERIOD, 0.9)):
+        us = np.where(bad, np.nan, imposed)
+        lines += [f"{t_end + 0.003:.12g},{x[i]:.12g},{hold * us[i]:.12g},{us[i]:.12g}"
+                  for i in range(x.size)]
+    (tmp_path / "bed_layer_periods.csv").write_text("\n".join(lines) + "\n")
+    over = vs.bed_layer_budget(tmp_path, a, edge, (vs.PERIOD, 3 * vs.PERIOD))
+    assert over["periods"] == 2
+    assert over["band_over_imposed"] == pytest.approx(0.8, rel=1e-6)
+    assert over["imposed_over_theory"] == pytest.approx(0.9, rel=1e-6)
+    assert over["band_U_over_linear"] == pytest.approx(0.97, rel=1e-6)
+    last = vs.bed_layer_budget(tmp_path, a, edge, (10 * vs.PERIOD, 12 * vs.PERIOD))
+    assert last["periods"] == 1 and last["band_over_imposed"] == pytest.approx(0.8, rel=1e-6)

@@ -151,6 +151,28 @@ def test_the_callback_imposes_the_streaming_of_the_oscillation_it_samples():
     step = (us - m0) * (cb.interval / tau + (cb.interval / (cb.INTEGRAL_TIME * tau)) ** 2)
     assert np.allclose(moved[band], step, rtol=0.05)
     assert np.all(moved[fluid & ~band] == 0.0)
+    # the whole period is kept: its stations' band mean and streaming, as the last window's
+    (t_end, means, targets), = cb.periods
+    assert np.array_equal(means, mean, equal_nan=True)
+    assert np.array_equal(targets, target, equal_nan=True)
+
+
+def test_the_periods_are_written_and_kept_by_a_checkpoint(tmp_path):
+    """bed_layer_periods.csv: a row per station and whole period, the band's mean and u_s over
+    it; a checkpoint carries them."""
+    case = _wave_case(window=1)
+    spec = bed_layer_of(case, build_scene(case))
+    k, omega = spec.wavenumber, spec.omega
+    cb, model, spec, _, _ = _fed_one_window(case, lambda t, x: 0.1 * np.cos(omega * t - k * x))
+    cb.out = tmp_path
+    cb.finalize(None)
+    rows = np.genfromtxt(tmp_path / "bed_layer_periods.csv", delimiter=",", names=True)
+    assert rows.size == cb.x.size and np.allclose(rows["x_m"], cb.x)
+    assert np.allclose(rows["edge_streaming_m_s"], cb.last[2], rtol=1e-5, equal_nan=True)
+    again = BedStreaming(model, spec)
+    again.restore(cb.state())
+    assert len(again.periods) == 1
+    assert np.array_equal(again.periods[0][1], cb.periods[0][1], equal_nan=True)
 
 
 def _face_case(slope="2:1", faces=True):

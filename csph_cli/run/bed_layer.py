@@ -108,6 +108,10 @@ class BedStreaming(Callback):
         self.held = np.zeros(nst)  # F, the held acceleration per station (m/s2)
         self.last = None  # the last window's (U, M, u_s) per station
         self.history = []  # per sample once imposing: t and the stations' mean M, u_s, F
+        # per whole period since the first window (t at its end): each station's band mean and
+        # u_s over it, so that an analysis over several periods reads the band over its own
+        # window, not the last period's alone
+        self.periods = []
 
     def __call__(self, sim) -> None:
         m, spec = self.model, self.spec
@@ -154,13 +158,17 @@ class BedStreaming(Callback):
         nudge_bed_band(m.S, m.n, spec.x0, self.width, self.band_top, self.slope, self.tx,
                        self.tz, du)
         self.last = (amp, mean, np.where(ok, target, np.nan))
+        if self.taken % self.samples_per_period == 0:
+            self.periods.append((float(sim.model.t), mean.copy(), self.last[2].copy()))
         if ok.any():
             self.history.append((sim.model.t, float(mean[ok].mean()), float(target[ok].mean()),
                                  float(self.held[ok].mean())))
 
     def state(self):
-        return {"ring": np.where(np.isfinite(self.ring), self.ring, 1e300).tolist(),
-                "taken": self.taken, "held": self.held.tolist()}
+        def finite(a):
+            return np.where(np.isfinite(a), a, 1e300).tolist()
+        return {"ring": finite(self.ring), "taken": self.taken, "held": self.held.tolist(),
+                "periods": [[t, finite(mu), finite(us)] for t, mu, us in self.periods]}
 
     def restore(self, state) -> None:
         ring = np.asarray(state["ring"], dtype=float)
@@ -171,10 +179,17 @@ class BedStreaming(Callback):
         self.taken = int(state["taken"])
         self.held = np.asarray(state["held"], dtype=float)
 
+        def read(a):
+            a = np.asarray(a, dtype=float)
+            return np.where(a >= 1e299, np.nan, a)
+        self.periods = [(float(t), read(mu), read(us)) for t, mu, us in state.get("periods", [])]
+
     def finalize(self, sim) -> None:
         """bed_layer.csv: each station's near-bed amplitude and phase, its band's mean and the
         edge streaming imposed, over the last window; bed_layer_history.csv: their means over
-        the stations at every sample since the first window (how the band came to u_s)."""
+        the stations at every sample since the first window (how the band came to u_s);
+        bed_layer_periods.csv: each station's band mean and edge streaming over each whole
+        period since the first window, t at the period's end."""
         if self.out is None or self.last is None:
             return
         amp, mean, target = self.last
@@ -188,3 +203,7 @@ class BedStreaming(Callback):
         lines = ["t_s,band_mean_m_s,edge_streaming_m_s,held_m_s2"]
         lines += [f"{t:.6g},{mu:.6g},{us:.6g},{f:.6g}" for t, mu, us, f in self.history]
         (self.out / "bed_layer_history.csv").write_text("\n".join(lines) + "\n")
+        lines = ["t_s,x_m,band_mean_m_s,edge_streaming_m_s"]
+        lines += [f"{t:.6g},{x:.6g},{mu:.6g},{us:.6g}" for t, means, targets in self.periods
+                  for x, mu, us in zip(self.x, means, targets, strict=True)]
+        (self.out / "bed_layer_periods.csv").write_text("\n".join(lines) + "\n")

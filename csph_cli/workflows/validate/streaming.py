@@ -19,6 +19,7 @@ a scan, spacing pi / kappa, against L/4 = pi / (2 k).
 """
 
 import math
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -109,30 +110,66 @@ def longuet_higgins_A(a: float) -> float:
     return -0.375 * (2 * math.pi / PERIOD) * k / math.sinh(k * DEPTH) ** 2 * a ** 2
 
 
-def bed_layer_budget(run_dir: Path, a: float, edge_A: float) -> dict | None:
+def band_over_window(run_dir: Path, t_lo: float, t_hi: float):
+    """(x, band mean, edge streaming) per station averaged over the whole periods of
+    bed_layer_periods.csv that lie within [t_lo, t_hi] (the streaming's own window), and how
+    many periods; None without the file or such a period."""
+    path = run_dir / "bed_layer_periods.csv"
+    if not path.exists():
+        return None
+    table = np.genfromtxt(path, delimiter=",", names=True)
+    slack = 0.1 * PERIOD  # a sample lands within a step of the period's end
+    inside = (table["t_s"] - PERIOD >= t_lo - slack) & (table["t_s"] <= t_hi + slack)
+    ends = np.unique(table["t_s"][inside])
+    if ends.size == 0:
+        return None
+    x = np.unique(table["x_m"])
+    band = np.full((ends.size, x.size), np.nan)
+    edge = np.full((ends.size, x.size), np.nan)
+    for p, t_end in enumerate(ends):
+        rows = table[table["t_s"] == t_end]
+        where = np.searchsorted(x, rows["x_m"])
+        band[p, where], edge[p, where] = rows["band_mean_m_s"], rows["edge_streaming_m_s"]
+    with warnings.catch_warnings():  # a station over the structure is NaN in every period
+        warnings.simplefilter("ignore", RuntimeWarning)
+        return x, np.nanmean(band, axis=0), np.nanmean(edge, axis=0), int(ends.size)
+
+
+def bed_layer_budget(run_dir: Path, a: float, edge_A: float,
+                     window: tuple[float, float] | None = None) -> dict | None:
     """Where the edge row's shortfall against Longuet-Higgins lies, on a run with
-    `sph.bed_layer` (its bed_layer.csv: the last window's stations): the edge streaming that the
-    treatment imposed from the band's own oscillation, and the band's mean, each projected on
-    sin(2 k x_w) over the wave length before the wall as the rows are, against the theory for
-    the measured a and against each other; and the band's orbital amplitude |U| against linear
-    theory's a omega / sinh(kd) |sin k x_w|. None without the file."""
+    `sph.bed_layer`: the edge streaming that the treatment imposed from the band's own
+    oscillation, and the band's mean, each projected on sin(2 k x_w) over the wave length
+    before the wall as the rows are, against the theory for the measured a and against each
+    other; and the band's orbital amplitude |U| against linear theory's a omega / sinh(kd)
+    |sin k x_w| (bed_layer.csv, the last window). The band and the streaming imposed are the
+    means over the streaming's own `window` (bed_layer_periods.csv) where the run wrote it,
+    else the last window's (`periods` 1). None without bed_layer.csv."""
     path = run_dir / "bed_layer.csv"
     if not path.exists():
         return None
     k = theory.wavenumber(PERIOD, DEPTH)
     omega = 2 * math.pi / PERIOD
     table = np.genfromtxt(path, delimiter=",", names=True)
+    over = band_over_window(run_dir, *window) if window is not None else None
+    if over is not None:
+        x_b, band_u, edge_u, periods = over
+    else:
+        x_b, band_u, edge_u, periods = (table["x_m"], table["band_mean_m_s"],
+                                        table["edge_streaming_m_s"], 1)
+    region_b = (x_b < WALL) & (x_b > WALL - 2 * math.pi / k)
+    xw_b = WALL - x_b[region_b]
+    imposed = fit_row(xw_b, seaward(edge_u[region_b]), 2 * k)[0]
+    band = fit_row(xw_b, seaward(band_u[region_b]), 2 * k)[0]
+    lh = longuet_higgins_A(a)
     x = table["x_m"]
     region = (x < WALL) & (x > WALL - 2 * math.pi / k)
-    xw = WALL - x[region]
-    imposed = fit_row(xw, seaward(table["edge_streaming_m_s"][region]), 2 * k)[0]
-    band = fit_row(xw, seaward(table["band_mean_m_s"][region]), 2 * k)[0]
-    lh = longuet_higgins_A(a)
-    shape = np.abs(np.sin(k * xw))
+    shape = np.abs(np.sin(k * (WALL - x[region])))
     amp = table["amplitude_m_s"][region]
     ok = np.isfinite(amp)
     linear = a * omega / math.sinh(k * DEPTH)
-    return {"A_imposed": imposed, "A_band": band, "imposed_over_theory": imposed / lh,
+    return {"A_imposed": imposed, "A_band": band, "periods": periods,
+            "imposed_over_theory": imposed / lh,
             "band_over_imposed": band / imposed, "edge_over_band": edge_A / band,
             "band_U_over_linear": float(np.sum(amp[ok] * shape[ok]) / np.sum(shape[ok] ** 2))
             / linear}
@@ -172,7 +209,7 @@ def measure(run_dir: Path) -> dict:
             "periods": n, "window_s": [t_lo, t_hi], "a_measured": stand["a"], "Kr": stand["Kr"],
             "A_theory_measured_a": longuet_higgins_A(stand["a"]),
             "A_theory_target": longuet_higgins_A(HEIGHT), "rows": rows, "edge": best,
-            "bed_layer": bed_layer_budget(run_dir, stand["a"], best["A"]),
+            "bed_layer": bed_layer_budget(run_dir, stand["a"], best["A"], (t_lo, t_hi)),
             "x_from_wall": xw.tolist(), "quarter_L": L / 4}
 
 
@@ -217,7 +254,8 @@ def budget_lines(results: list[dict]) -> list[str]:
         b = m.get("bed_layer")
         if b:
             lines.append(
-                f"- {m['scheme']}, dx {m['spacing']}: the edge streaming imposed from the "
+                f"- {m['scheme']}, dx {m['spacing']} (the band over {b.get('periods', 1)} "
+                f"period(s)): the edge streaming imposed from the "
                 f"band's oscillation {b['imposed_over_theory']:.3f} of Longuet-Higgins (a); the "
                 f"band's mean {b['band_over_imposed']:.3f} of it; the edge row "
                 f"{b['edge_over_band']:.3f} of the band's mean; the band's |U| "
