@@ -237,3 +237,28 @@ def test_written_field_reanalyses_the_same(tmp_path):
     again = reanalyse(tmp_path, case, 0.3)
     assert again["n_cells"] == first["n_cells"] and again["n_candidates"] == first["n_candidates"]
     assert [c["t"] for c in again["cells"]] == pytest.approx([c["t"] for c in first["cells"]])
+
+
+@pytest.mark.parametrize("spacing, depth, cell", [(0.03, 0.3, 0.02), (0.04, 0.3, 0.02),
+                                                  (0.01, 0.3, 0.05), (0.02, 0.65, 0.06)])
+def test_the_streaming_grid_has_its_edges_between_the_lattice_rows(spacing, depth, cell):
+    """The steady-streaming grid's cells are a whole number of rows tall (two at least, the
+    nearest to the cell asked) and their edges lie half a pitch from every fluid row, at any
+    spacing, the rows' pitch fitted to the depth or not."""
+    from csph_cli.case import case_from_dict
+    from csph_cli.run.runner import streaming_grid
+    from csph_cli.scene import build_scene
+
+    scene = build_scene(case_from_dict({
+        "name": "g", "fluid": {"spacing": spacing, "depth": depth},
+        "geometry": {"walls": [[[0.0, 0.0], [3.0, 0.0], [3.0, depth + 0.2]]],
+                     "wavemaker": {"type": "flap", "x": 0.0, "top_z": depth + 0.2, "period": 2.0,
+                                   "height": 0.02}},
+        "time": {"end": 1.0}}))
+    side, z0 = streaming_grid(cell, scene)
+    pitch = scene.pitch[1]
+    rows = side / pitch
+    assert rows == pytest.approx(round(rows)) and round(rows) >= 2
+    assert abs(side - cell) <= 0.5 * pitch + 1e-12 or round(rows) == 2
+    phase = ((np.unique(np.round(scene.fluid_z, 9)) - z0) / pitch) % 1.0
+    assert np.allclose(phase, 0.5, atol=1e-6)

@@ -1,6 +1,7 @@
 """One run of a case, end to end: scene, model, outputs, time loop, summary."""
 
 import json
+import math
 import os
 import signal
 import time
@@ -9,6 +10,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numba
+import numpy as np
 
 from .. import __version__
 from ..case import Case, resolved_yaml
@@ -96,6 +98,18 @@ def stop_on_signals(sim: Simulation):
 CHECKPOINT = "checkpoint.npz"
 
 
+def streaming_grid(cell: float, scene: Scene) -> tuple[float, float]:
+    """(cell side, lowest edge) of the steady-streaming grid: a whole number of the lattice's
+    row pitch, at least two and the nearest to `cell`, with its edges half a pitch below the
+    lowest fluid row and so between rows. A grid finer than two rows, or with edges on them,
+    aliases the particle layout: near the bed, where the water barely moves up and down, a row
+    on an edge falls into one cell or the next by a fraction of a millimetre, and the cell's
+    mean then holds it or not from one run to the next."""
+    pitch = float(scene.pitch[1])
+    rows = max(2, math.floor(cell / pitch + 0.5))
+    return rows * pitch, float(np.min(scene.fluid_z)) - 0.5 * pitch
+
+
 def run_case(case: Case, out_dir: Path | None = None, progress: bool = True,
              console=None, resume: bool = False, scene: Scene | None = None,
              extra_callbacks: list | None = None) -> RunResult:
@@ -154,13 +168,11 @@ def run_case(case: Case, out_dir: Path | None = None, progress: bool = True,
     if case.analysis is not None and case.analysis.steady_streaming is not None:
         cfg = case.analysis.steady_streaming
         dx = scene.spacing
-        # a grid finer than 2 dx, or with edges on the lattice rows, aliases the particle layout
-        # (some cells always empty, some doubly full): at least 2 dx, edges between the rows
-        cell = max(cfg.cell, 2.0 * dx)
+        cell, z0 = streaming_grid(cfg.cell, scene)
         xmin, xmax, _, ztop = scene.box
         streaming = StreamingAverage(model, cfg.start, cfg.periods,
                                      case.geometry.wavemaker.period, cell,
-                                     (xmin - 0.5 * dx, xmax, -0.5 * dx,
+                                     (xmin - 0.5 * dx, xmax, z0,
                                       scene.still_level + 0.5 * (ztop - scene.still_level)))
         callbacks.append(streaming)
     wm = case.geometry.wavemaker
