@@ -268,6 +268,7 @@ def test_a_checkpoint_keeps_the_window():
     again = BedStreaming(model, bed_layer_of(case, scene))
     again.restore(cb.state())
     assert again.taken == 5 and np.array_equal(again.held, cb.held)
+    assert np.array_equal(again.counts, cb.counts) and np.array_equal(again.impulses, cb.impulses)
     assert np.array_equal(np.isnan(again.ring), np.isnan(cb.ring))
     assert np.allclose(again.ring[np.isfinite(cb.ring)], cb.ring[np.isfinite(cb.ring)])
 
@@ -324,3 +325,15 @@ def test_the_band_is_held_at_the_streaming_of_a_progressive_wave(tmp_path):
                                                          np.exp(1j * k * x)]), u, rcond=None)
     form = 0.75 * (abs(ahead) ** 2 - abs(back) ** 2) * k / omega
     assert np.mean(last["edge_streaming_m_s"][ok]) == pytest.approx(form, rel=0.03)
+
+
+def test_the_band_mean_weighs_the_particles_and_the_interval_after_each_sample():
+    """band_mean: two samples of a station, 3 particles at 0.01 m/s then 1 at 0.03 m/s: the
+    particles' mean 0.015 (the samples' plain mean would be 0.02); a nudge of 0.002 m/s after
+    each sample adds half of it (the mean over the interval the saw falls back over)."""
+    from csph_cli.run.bed_layer import band_mean
+
+    u = np.array([[0.01], [0.03]])
+    counts = np.array([[3.0], [1.0]])
+    assert band_mean(u, counts, np.zeros((2, 1))) == pytest.approx([0.015])
+    assert band_mean(u, counts, np.full((2, 1), 0.002)) == pytest.approx([0.016])

@@ -51,11 +51,25 @@ def face_stations(x, width, bed, flat, spec: BedLayerSpec):
 MAX_FACE_SLOPE = 4.0
 
 
+def band_mean(u: np.ndarray, counts: np.ndarray, impulses: np.ndarray) -> np.ndarray:
+    """Per station, the band's mean velocity over the samples (rows) of u: weighted by the
+    particles each sample held, so that it is the band's momentum over its mass, as a grid's
+    time mean reads it; and half of each sample's nudge added, because a sample is taken just
+    before its nudge, at the lowest point of the saw that the nudges and the band's loss make
+    (between nudges the band's mean falls back by about what a nudge gave, at a rate near
+    constant over the interval), so that the mean over the interval is the sample's plus half
+    its nudge."""
+    weight = counts.sum(axis=0)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return (counts * (u + 0.5 * impulses)).sum(axis=0) / weight
+
+
 class BedStreaming(Callback):
     """Samples the band's mean u at stations along the bed `samples_per_period` times a period;
     over the last `window` periods it takes each station's first and second harmonics, the
     edge streaming u_s from the first, U, and dU/dx, and the band's mean now, M: the last
-    quarter period's with both harmonics taken out. Each sample it moves the band's u by
+    quarter period's with both harmonics taken out (`band_mean`: the particles' mean, over
+    the interval after each sample). Each sample it moves the band's u by
     (u_s - M) dt / tau plus a held acceleration F dt, F += (u_s - M) dt / tau_i^2 (tau =
     relaxation periods, tau_i = INTEGRAL_TIME tau).
 
@@ -98,7 +112,9 @@ class BedStreaming(Callback):
         # the fits run over each part of the bed alone: U turns with the bed at a toe
         self.parts = [part for part in (flat, face) if part.any()]
         self.n_samples = self.samples_per_period * spec.window
-        self.ring = np.full((self.n_samples, nst), np.nan)
+        self.ring = np.full((self.n_samples, nst), np.nan)  # each sample's station mean
+        self.counts = np.zeros((self.n_samples, nst))  # and how many particles it held
+        self.impulses = np.zeros((self.n_samples, nst))  # the nudge that followed it
         self.taken = 0
         # half the fit's reach: a sixteenth of a wave length, and four stations at least (the
         # cubic's five stations at a closed flume's ends)
@@ -117,13 +133,19 @@ class BedStreaming(Callback):
         m, spec = self.model, self.spec
         sample_bed_band(m.S, m.n, spec.x0, self.width, self.band_top, self.slope, self.tx,
                         self.tz, self._sum, self._count)
+        slot = self.taken % self.n_samples
         with np.errstate(invalid="ignore", divide="ignore"):
-            self.ring[self.taken % self.n_samples] = self._sum / self._count
+            self.ring[slot] = self._sum / self._count
+        self.counts[slot] = self._count
+        self.impulses[slot] = 0.0
         self.taken += 1
         if self.taken < self.n_samples:
             return
         # the ring in time order: sample j of it was taken at t0 + j dt
-        ring = np.roll(self.ring, -(self.taken % self.n_samples), axis=0)
+        order = -(self.taken % self.n_samples)
+        ring = np.roll(self.ring, order, axis=0)
+        counts = np.roll(self.counts, order, axis=0)
+        impulses = np.roll(self.impulses, order, axis=0)
         t = (self.taken - self.n_samples + np.arange(self.n_samples)) * self.interval
         valid = np.isfinite(ring).all(axis=0)
         u = np.where(valid, ring, 0.0)
@@ -135,9 +157,11 @@ class BedStreaming(Callback):
         # loop waits an eighth of a period for what it did, not half a window
         rest = u - np.real(np.outer(np.exp(1j * spec.omega * t), first)
                            + np.outer(np.exp(2j * spec.omega * t), second))
-        now = rest[-self.samples_per_period // 4:].mean(axis=0)
+        quarter = slice(-self.samples_per_period // 4, None)
+        now = band_mean(rest[quarter], counts[quarter], impulses[quarter])
         # U, the mean now and the window's mean, smoothed by one fit over the valid stations
-        fields = np.where(valid[:, None], np.column_stack([first, now, u.mean(axis=0)]), np.nan)
+        fields = np.where(valid[:, None],
+                          np.column_stack([first, now, band_mean(u, counts, impulses)]), np.nan)
         value = np.full(fields.shape, np.nan, dtype=complex)
         slope = np.full(fields.shape, np.nan, dtype=complex)
         for part in self.parts:
@@ -155,6 +179,7 @@ class BedStreaming(Callback):
         error = np.where(ok, target - now, 0.0)
         self.held += error * self.interval / (self.INTEGRAL_TIME * tau) ** 2
         du = np.where(ok, error / tau + self.held, 0.0) * self.interval
+        self.impulses[slot] = du
         nudge_bed_band(m.S, m.n, spec.x0, self.width, self.band_top, self.slope, self.tx,
                        self.tz, du)
         self.last = (amp, mean, np.where(ok, target, np.nan))
@@ -167,7 +192,9 @@ class BedStreaming(Callback):
     def state(self):
         def finite(a):
             return np.where(np.isfinite(a), a, 1e300).tolist()
-        return {"ring": finite(self.ring), "taken": self.taken, "held": self.held.tolist(),
+        return {"ring": finite(self.ring), "counts": self.counts.tolist(),
+                "impulses": self.impulses.tolist(), "taken": self.taken,
+                "held": self.held.tolist(),
                 "periods": [[t, finite(mu), finite(us)] for t, mu, us in self.periods]}
 
     def restore(self, state) -> None:
@@ -176,6 +203,8 @@ class BedStreaming(Callback):
             raise CheckpointMismatch(f"the checkpoint's bed-layer stations are {ring.shape}, the "
                                      f"case's {self.ring.shape}: it belongs to another bed_layer")
         self.ring = np.where(ring >= 1e299, np.nan, ring)
+        self.counts = np.asarray(state["counts"], dtype=float)
+        self.impulses = np.asarray(state["impulses"], dtype=float)
         self.taken = int(state["taken"])
         self.held = np.asarray(state["held"], dtype=float)
 
