@@ -155,10 +155,14 @@ class BedStreaming(Callback):
         second = (2.0 / self.n_samples) * (np.exp(-2j * spec.omega * t)[:, None] * u).sum(axis=0)
         # the band's mean now: the last quarter period with both harmonics taken out, so the
         # loop waits an eighth of a period for what it did, not half a window
-        rest = u - np.real(np.outer(np.exp(1j * spec.omega * t), first)
-                           + np.outer(np.exp(2j * spec.omega * t), second))
+        waves = np.real(np.outer(np.exp(1j * spec.omega * t), first)
+                        + np.outer(np.exp(2j * spec.omega * t), second))
         quarter = slice(-self.samples_per_period // 4, None)
-        now = band_mean(rest[quarter], counts[quarter], impulses[quarter])
+        # the particles' count goes with the oscillation (more of them in a station at some
+        # phases than at others), so their mean over whole periods holds a part of the waves
+        # too: the window's, added back to the quarter's rest
+        now = (band_mean(u[quarter] - waves[quarter], counts[quarter], impulses[quarter])
+               + band_mean(waves, counts, np.zeros_like(waves)))
         # U, the mean now and the window's mean, smoothed by one fit over the valid stations
         fields = np.where(valid[:, None],
                           np.column_stack([first, now, band_mean(u, counts, impulses)]), np.nan)
