@@ -2,6 +2,7 @@
 (model/bed_streaming.py; docs/theory/bed-layer.md)."""
 
 import math
+import warnings
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -115,6 +116,7 @@ class BedStreaming(Callback):
         self.ring = np.full((self.n_samples, nst), np.nan)  # each sample's station mean
         self.counts = np.zeros((self.n_samples, nst))  # and how many particles it held
         self.impulses = np.zeros((self.n_samples, nst))  # the nudge that followed it
+        self.readings = np.full((self.n_samples, nst), np.nan)  # the loop's quick reading then
         self.taken = 0
         # half the fit's reach: a sixteenth of a wave length, and four stations at least (the
         # cubic's five stations at a closed flume's ends)
@@ -158,14 +160,20 @@ class BedStreaming(Callback):
         waves = np.real(np.outer(np.exp(1j * spec.omega * t), first)
                         + np.outer(np.exp(2j * spec.omega * t), second))
         quarter = slice(-self.samples_per_period // 4, None)
+        quick = band_mean(u[quarter] - waves[quarter], counts[quarter], impulses[quarter])
         # the particles' count goes with the oscillation (more of them in a station at some
         # phases than at others), so their mean over whole periods holds a part of the waves
-        # too: the window's, added back to the quarter's rest
-        now = (band_mean(u[quarter] - waves[quarter], counts[quarter], impulses[quarter])
-               + band_mean(waves, counts, np.zeros_like(waves)))
+        # that a quarter's rest reads only in part, and by its phase: the quick reading is
+        # set off by how far its mean over the window fell from the window's mean
+        whole = band_mean(u, counts, impulses)
+        with warnings.catch_warnings():  # a station without readings yet
+            warnings.simplefilter("ignore", RuntimeWarning)
+            offset = np.nan_to_num(whole - np.nanmean(self.readings, axis=0))
+        self.readings[slot] = quick
+        now = quick + offset
         # U, the mean now and the window's mean, smoothed by one fit over the valid stations
         fields = np.where(valid[:, None],
-                          np.column_stack([first, now, band_mean(u, counts, impulses)]), np.nan)
+                          np.column_stack([first, now, whole]), np.nan)
         value = np.full(fields.shape, np.nan, dtype=complex)
         slope = np.full(fields.shape, np.nan, dtype=complex)
         for part in self.parts:
@@ -197,7 +205,8 @@ class BedStreaming(Callback):
         def finite(a):
             return np.where(np.isfinite(a), a, 1e300).tolist()
         return {"ring": finite(self.ring), "counts": self.counts.tolist(),
-                "impulses": self.impulses.tolist(), "taken": self.taken,
+                "impulses": self.impulses.tolist(), "readings": finite(self.readings),
+                "taken": self.taken,
                 "held": self.held.tolist(),
                 "periods": [[t, finite(mu), finite(us)] for t, mu, us in self.periods]}
 
@@ -209,6 +218,8 @@ class BedStreaming(Callback):
         self.ring = np.where(ring >= 1e299, np.nan, ring)
         self.counts = np.asarray(state["counts"], dtype=float)
         self.impulses = np.asarray(state["impulses"], dtype=float)
+        readings = np.asarray(state["readings"], dtype=float)
+        self.readings = np.where(readings >= 1e299, np.nan, readings)
         self.taken = int(state["taken"])
         self.held = np.asarray(state["held"], dtype=float)
 
