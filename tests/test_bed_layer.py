@@ -327,13 +327,20 @@ def test_the_band_is_held_at_the_streaming_of_a_progressive_wave(tmp_path):
     assert np.mean(last["edge_streaming_m_s"][ok]) == pytest.approx(form, rel=0.03)
 
 
-def test_the_band_mean_weighs_the_particles_and_the_interval_after_each_sample():
-    """band_mean: two samples of a station, 3 particles at 0.01 m/s then 1 at 0.03 m/s: the
-    particles' mean 0.015 (the samples' plain mean would be 0.02); a nudge of 0.002 m/s after
-    each sample adds half of it (the mean over the interval the saw falls back over)."""
-    from csph_cli.run.bed_layer import band_mean
+def test_the_band_mean_is_its_momentum_over_its_mass_at_any_phase():
+    """band_means over a window in which a station's count goes with the wave, N = 4 + cos wt,
+    and its mean u = m + U cos wt: the particles' mean is m + U / 8 (the plain mean of u would
+    be m), over the window and over the last quarter period whatever the phase it ends at; a
+    nudge of du after each sample adds du / 2 (the saw's mean over the interval after it)."""
+    from csph_cli.run.bed_layer import band_means
 
-    u = np.array([[0.01], [0.03]])
-    counts = np.array([[3.0], [1.0]])
-    assert band_mean(u, counts, np.zeros((2, 1))) == pytest.approx([0.015])
-    assert band_mean(u, counts, np.full((2, 1), 0.002)) == pytest.approx([0.016])
+    omega, n, m, big_u, du = 2.0, 32, 0.01, 0.08, 0.002
+    for shift in range(0, n, 5):
+        t = (shift + np.arange(n)) * (2.0 * np.pi / omega) / n
+        u = (m + big_u * np.cos(omega * t))[:, None]
+        counts = (4.0 + np.cos(omega * t))[:, None]
+        now, whole = band_means(u, counts, np.zeros_like(u), t, omega, n // 4)
+        assert whole == pytest.approx([m + big_u / 8], rel=1e-9)
+        assert now == pytest.approx([m + big_u / 8], rel=1e-9)
+        now, whole = band_means(u, counts, np.full_like(u, du), t, omega, n // 4)
+        assert now == pytest.approx([m + big_u / 8 + du / 2], rel=1e-9)

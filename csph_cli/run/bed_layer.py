@@ -2,7 +2,6 @@
 (model/bed_streaming.py; docs/theory/bed-layer.md)."""
 
 import math
-import warnings
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -52,25 +51,40 @@ def face_stations(x, width, bed, flat, spec: BedLayerSpec):
 MAX_FACE_SLOPE = 4.0
 
 
-def band_mean(u: np.ndarray, counts: np.ndarray, impulses: np.ndarray) -> np.ndarray:
-    """Per station, the band's mean velocity over the samples (rows) of u: weighted by the
-    particles each sample held, so that it is the band's momentum over its mass, as a grid's
-    time mean reads it; and half of each sample's nudge added, because a sample is taken just
-    before its nudge, at the lowest point of the saw that the nudges and the band's loss make
-    (between nudges the band's mean falls back by about what a nudge gave, at a rate near
-    constant over the interval), so that the mean over the interval is the sample's plus half
-    its nudge."""
-    weight = counts.sum(axis=0)
+def harmonic(f: np.ndarray, t: np.ndarray, omega: float) -> np.ndarray:
+    """The complex amplitude at omega of each column of f over the samples t (whole periods):
+    a sum in a fixed order, not a BLAS product, whose round-off moves with BLAS's thread count
+    (a Dask worker's is 1) and, through the loop, the run's bits."""
+    return (2.0 / t.size) * (np.exp(-1j * omega * t)[:, None] * f).sum(axis=0)
+
+
+def band_means(u, counts, impulses, t, omega: float, recent: int):
+    """(now, whole) per station from a window of samples (rows, whole periods at times t) of
+    the band's mean u, the particles it held and the nudge after each: the band's mean as its
+    momentum over its mass (as a grid's time mean reads it). A sample is taken just before its
+    nudge, at the lowest point of the saw that the nudges and the band's loss make (between
+    nudges the band falls back by about what a nudge gave, near evenly over the interval), so
+    each sample's momentum carries half its nudge. whole: over the window; now: over the last
+    `recent` samples, the momentum's two harmonics taken out, over the window's mean count, so
+    that a loop on it waits an eighth of a period, not half a window. The momentum is
+    demodulated, not u: the count goes with the oscillation, so its product with u has a mean
+    that a quarter's mean of u would read only by its phase."""
+    momentum = (u + 0.5 * impulses) * counts
+    mass = counts.mean(axis=0)
+    waves = np.real(np.outer(np.exp(1j * omega * t), harmonic(momentum, t, omega))
+                    + np.outer(np.exp(2j * omega * t), harmonic(momentum, t, 2.0 * omega)))
     with np.errstate(invalid="ignore", divide="ignore"):
-        return (counts * (u + 0.5 * impulses)).sum(axis=0) / weight
+        now = (momentum[-recent:] - waves[-recent:]).mean(axis=0) / mass
+        whole = momentum.mean(axis=0) / mass
+    return now, whole
 
 
 class BedStreaming(Callback):
     """Samples the band's mean u at stations along the bed `samples_per_period` times a period;
     over the last `window` periods it takes each station's first and second harmonics, the
     edge streaming u_s from the first, U, and dU/dx, and the band's mean now, M: the last
-    quarter period's with both harmonics taken out (`band_mean`: the particles' mean, over
-    the interval after each sample). Each sample it moves the band's u by
+    quarter period's with both harmonics taken out (the particles' mean, over the interval
+    after each sample). Each sample it moves the band's u by
     (u_s - M) dt / tau plus a held acceleration F dt, F += (u_s - M) dt / tau_i^2 (tau =
     relaxation periods, tau_i = INTEGRAL_TIME tau).
 
@@ -116,7 +130,6 @@ class BedStreaming(Callback):
         self.ring = np.full((self.n_samples, nst), np.nan)  # each sample's station mean
         self.counts = np.zeros((self.n_samples, nst))  # and how many particles it held
         self.impulses = np.zeros((self.n_samples, nst))  # the nudge that followed it
-        self.readings = np.full((self.n_samples, nst), np.nan)  # the loop's quick reading then
         self.taken = 0
         # half the fit's reach: a sixteenth of a wave length, and four stations at least (the
         # cubic's five stations at a closed flume's ends)
@@ -151,26 +164,8 @@ class BedStreaming(Callback):
         t = (self.taken - self.n_samples + np.arange(self.n_samples)) * self.interval
         valid = np.isfinite(ring).all(axis=0)
         u = np.where(valid, ring, 0.0)
-        # sums in a fixed order, not a BLAS product, whose round-off moves with BLAS's thread
-        # count (a Dask worker's is 1) and, through the loop, the run's bits
-        first = (2.0 / self.n_samples) * (np.exp(-1j * spec.omega * t)[:, None] * u).sum(axis=0)
-        second = (2.0 / self.n_samples) * (np.exp(-2j * spec.omega * t)[:, None] * u).sum(axis=0)
-        # the band's mean now: the last quarter period with both harmonics taken out, so the
-        # loop waits an eighth of a period for what it did, not half a window
-        waves = np.real(np.outer(np.exp(1j * spec.omega * t), first)
-                        + np.outer(np.exp(2j * spec.omega * t), second))
-        quarter = slice(-self.samples_per_period // 4, None)
-        quick = band_mean(u[quarter] - waves[quarter], counts[quarter], impulses[quarter])
-        # the particles' count goes with the oscillation (more of them in a station at some
-        # phases than at others), so their mean over whole periods holds a part of the waves
-        # that a quarter's rest reads only in part, and by its phase: the quick reading is
-        # set off by how far its mean over the window fell from the window's mean
-        whole = band_mean(u, counts, impulses)
-        with warnings.catch_warnings():  # a station without readings yet
-            warnings.simplefilter("ignore", RuntimeWarning)
-            offset = np.nan_to_num(whole - np.nanmean(self.readings, axis=0))
-        self.readings[slot] = quick
-        now = quick + offset
+        first = harmonic(u, t, spec.omega)
+        now, whole = band_means(u, counts, impulses, t, spec.omega, self.samples_per_period // 4)
         # U, the mean now and the window's mean, smoothed by one fit over the valid stations
         fields = np.where(valid[:, None],
                           np.column_stack([first, now, whole]), np.nan)
@@ -205,8 +200,7 @@ class BedStreaming(Callback):
         def finite(a):
             return np.where(np.isfinite(a), a, 1e300).tolist()
         return {"ring": finite(self.ring), "counts": self.counts.tolist(),
-                "impulses": self.impulses.tolist(), "readings": finite(self.readings),
-                "taken": self.taken,
+                "impulses": self.impulses.tolist(), "taken": self.taken,
                 "held": self.held.tolist(),
                 "periods": [[t, finite(mu), finite(us)] for t, mu, us in self.periods]}
 
@@ -218,8 +212,6 @@ class BedStreaming(Callback):
         self.ring = np.where(ring >= 1e299, np.nan, ring)
         self.counts = np.asarray(state["counts"], dtype=float)
         self.impulses = np.asarray(state["impulses"], dtype=float)
-        readings = np.asarray(state["readings"], dtype=float)
-        self.readings = np.where(readings >= 1e299, np.nan, readings)
         self.taken = int(state["taken"])
         self.held = np.asarray(state["held"], dtype=float)
 
