@@ -7,7 +7,12 @@ import pytest
 
 from csph_cli.analysis import standing as st
 from csph_cli.analysis import theory
-from csph_cli.analysis.flume_transient import flume_surface, flume_velocity, paddle_ramp
+from csph_cli.analysis.flume_transient import (
+    flume_pressure_head,
+    flume_surface,
+    flume_velocity,
+    paddle_ramp,
+)
 
 T, D, H, RAMP = 1.4, 0.65, 0.09, 2.8
 OMEGA = 2 * math.pi / T
@@ -64,6 +69,18 @@ def test_the_standing_waves_velocity_is_linear_theorys_at_the_node_and_zero_at_t
     expected = float(theory.standing_wave_u_amplitude(L / 4, np.array([z]), H, T, D)[0])
     assert amp[0] == pytest.approx(expected, rel=5e-3)
     assert amp[1] < 1e-3 * expected
+
+
+def test_the_standing_waves_pressure_at_the_wall_is_linear_theorys():
+    """The dynamic pressure head on the wall in the steady standing wave: H cosh(kz) / cosh(kd)
+    (the surface's amplitude at z = d)."""
+    wall = 5.4
+    k = theory.wavenumber(T, D)
+    for z in (0.1, 0.4, D):
+        t, head = flume_pressure_head([wall], z, 40.0, kind="flap", height=H, period=T,
+                                      depth=D, ramp=RAMP, wall_x=wall, images=1)
+        amp = first_harmonic(t, head, 30.0, 40.0)
+        assert amp[0] == pytest.approx(H * math.cosh(k * z) / math.cosh(k * D), rel=5e-3)
 
 
 def test_a_far_wall_changes_nothing_before_its_reflection_can_arrive():

@@ -122,3 +122,18 @@ def flume_velocity(x, z: float, t_end: float, *, kind: str, height: float, perio
     factor[ok] = omega[ok] * np.cosh(k[ok] * z) / np.sinh(k[ok] * depth)
     return _field(x, t_end, wall_x, images, waves, math.sqrt(g * depth) * t_end, factor,
                   reflected_sign=-1.0)
+
+
+def flume_pressure_head(x, z: float, t_end: float, *, kind: str, height: float, period: float,
+                        depth: float, ramp: float, wall_x: float | None = None,
+                        hinge_z: float = 0.0, images: int = 6, dt: float | None = None,
+                        g: float = 9.81):
+    """Linear dynamic pressure over rho g (m of water) at distances `x` from the paddle, height z
+    above the bed: each progressive component eta cosh(kz) / cosh(kd), whichever way it travels
+    (Dean & Dalrymple 1991, sec. 4.4). Arguments as flume_surface."""
+    waves = _source(t_end, kind, height, period, depth, ramp, hinge_z, dt, g)
+    _, omega, k, _ = waves
+    factor = np.zeros_like(omega)
+    ok = k > 0.0
+    factor[ok] = np.cosh(k[ok] * z) / np.cosh(k[ok] * depth)
+    return _field(x, t_end, wall_x, images, waves, math.sqrt(g * depth) * t_end, factor)

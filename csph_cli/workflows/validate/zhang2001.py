@@ -18,7 +18,7 @@ import yaml
 from ...analysis import standing as st
 from ...analysis import standing_wall as sw
 from ...analysis import theory
-from ...analysis.flume_transient import flume_surface, flume_velocity
+from ...analysis.flume_transient import flume_pressure_head, flume_surface, flume_velocity
 from ...analysis.wave_separation import split_row
 from ...case import CaseLoader, case_from_dict
 from ...case.presets import overlay
@@ -173,6 +173,26 @@ def wall_loads(gauges: xr.Dataset, t, win, omega: float, k: float, d: float, sta
     return out
 
 
+def wall_pressures_linear_window(gauges: xr.Dataset, t, win, omega: float, flume: dict,
+                                 wall: float, t_lo: float, t_hi: float) -> dict:
+    """The wall-pressure gauges' period-T amplitudes against linear theory of the same flume and
+    window at the wall (analysis.flume_transient: the ramp, dispersion, the wall and the
+    paddle's re-reflection), height by height: what the solver loses, the window's transient
+    and its shorter node spacing left out."""
+    names = sorted(v for v in gauges.data_vars if v.startswith("pw_"))
+    out = {}
+    for name in names:
+        z = float(gauges[name].attrs["gauge_z"])
+        _, amp, *_ = _two_harmonics(t[win], gauges[name].values[win], omega)
+        t_lin, head = flume_pressure_head([wall], z, t_hi, **flume)
+        in_win = (t_lin >= t_lo) & (t_lin <= t_hi)
+        _, lin, *_ = _two_harmonics(t_lin[in_win], head[in_win, 0], omega)
+        out[f"wall_pressure_amplitude_z{z:.2f}_vs_linear_window"] = metric(
+            float(amp[0]), RHO_G * float(lin[0]), "Pa", "period-T amplitude on the wall against "
+            "linear theory of the same flume and window there")
+    return out
+
+
 def rest_window(flume_length: float, d: float, g: float = 9.81) -> tuple[float, float]:
     """The control: times at which the water at the wall is still at rest, before the fastest
     linear signal from the paddle, sqrt(g d), can reach it (after the first 0.3 s of start-up)."""
@@ -306,6 +326,13 @@ def analyse(gauges: xr.Dataset, f: dict) -> dict:
     t_lin, eta_lin = flume_surface(f["flume_length"] - X[row], t_hi, **flume)
     l_inc, l_ref, _ = split_row(t_lin, eta_lin, -X[row], omega, k, t_lo, t_hi)
     standing_wall_linear = abs(l_inc + l_ref)
+    # linear theory's own nodes in this window: the ramp's transient shapes its envelope too
+    t_all, eta_all = flume_surface(f["flume_length"] - X, t_hi, **flume)
+    in_all = (t_all >= t_lo) & (t_all <= t_hi)
+    _, amp_lin, _ = st.harmonic_fit(t_all[in_all], eta_all[in_all], omega)
+    minima_lin = st.local_extrema(X, amp_lin, "min")
+    lin1, lin2 = st.nearest(minima_lin, 0.25 * length), st.nearest(minima_lin, 0.75 * length)
+    formed_linear = 2.0 * (lin2 - lin1) if math.isfinite(lin1 + lin2) else math.nan
     t_u, u_lin = flume_velocity([f["flume_length"] - 0.25 * length], float(z[j]), t_hi, **flume)
     win_u = (t_u >= t_lo) & (t_u <= t_hi)
     u_lin_max = float(np.max(np.abs(u_lin[win_u, 0])))
@@ -338,6 +365,10 @@ def analyse(gauges: xr.Dataset, f: dict) -> dict:
         "wavelength_formed": metric(formed, length, "m",
                                     f"2 x node spacing; linear dispersion {length:.3f} m, "
                                     f"the paper {L_PAPER} m"),
+        "wavelength_formed_vs_linear_window": metric(
+            formed, formed_linear, "m", "2 x node spacing against the same of linear theory's "
+            "envelope in this flume and window (analysis.flume_transient): the transient's "
+            "envelope grows towards the paddle and moves the nodes"),
         "wall_amplitude": metric(wall_amp, height, "m",
                                  "standing amplitude at the wall; eq. (19) gives H"),
         "standing_amplitude_wall_fit": metric(
@@ -369,6 +400,8 @@ def analyse(gauges: xr.Dataset, f: dict) -> dict:
     m.update(wall_loads(gauges, t, win, omega, k, d, standing_wall, standing_near, RHO_G,
                         rest_window(f["flume_length"], d),
                         2 * math.pi / formed if formed > 0 else math.nan))
+    m.update(wall_pressures_linear_window(gauges, t, win, omega, flume, f["flume_length"],
+                                          t_lo, t_hi))
     return {"metrics": m, "window": [t_lo, t_hi], "window_clean": clean,
             "profiles": profiles, "envelope": {"X": X, "amplitude": amp},
             "node_velocity": {"z": z, "max": umax, "first_harmonic": uamp, "linear": u_linear},
