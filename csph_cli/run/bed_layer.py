@@ -167,8 +167,7 @@ class BedStreaming(Callback):
         first = harmonic(u, t, spec.omega)
         now, whole = band_means(u, counts, impulses, t, spec.omega, self.samples_per_period // 4)
         # U, the mean now and the window's mean, smoothed by one fit over the valid stations
-        fields = np.where(valid[:, None],
-                          np.column_stack([first, now, whole]), np.nan)
+        fields = np.where(valid[:, None], np.column_stack([first, now, whole]), np.nan)
         value = np.full(fields.shape, np.nan, dtype=complex)
         slope = np.full(fields.shape, np.nan, dtype=complex)
         for part in self.parts:
@@ -209,6 +208,9 @@ class BedStreaming(Callback):
         if ring.shape != self.ring.shape:
             raise CheckpointMismatch(f"the checkpoint's bed-layer stations are {ring.shape}, the "
                                      f"case's {self.ring.shape}: it belongs to another bed_layer")
+        if "counts" not in state:
+            raise CheckpointMismatch("the checkpoint's bed layer keeps no particle counts: an "
+                                     "older csph wrote it; run the case again without --resume")
         self.ring = np.where(ring >= 1e299, np.nan, ring)
         self.counts = np.asarray(state["counts"], dtype=float)
         self.impulses = np.asarray(state["impulses"], dtype=float)
@@ -218,7 +220,7 @@ class BedStreaming(Callback):
         def read(a):
             a = np.asarray(a, dtype=float)
             return np.where(a >= 1e299, np.nan, a)
-        self.periods = [(float(t), read(mu), read(us)) for t, mu, us in state.get("periods", [])]
+        self.periods = [(float(t), read(mu), read(us)) for t, mu, us in state["periods"]]
 
     def finalize(self, sim) -> None:
         """bed_layer.csv: each station's near-bed amplitude and phase, its band's mean and the
