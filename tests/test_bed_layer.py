@@ -268,7 +268,7 @@ def test_a_checkpoint_keeps_the_window():
     again = BedStreaming(model, bed_layer_of(case, scene))
     again.restore(cb.state())
     assert again.taken == 5 and np.array_equal(again.held, cb.held)
-    assert np.array_equal(again.counts, cb.counts) and np.array_equal(again.impulses, cb.impulses)
+    assert np.array_equal(again.impulses, cb.impulses)
     assert np.array_equal(np.isnan(again.ring), np.isnan(cb.ring))
     assert np.allclose(again.ring[np.isfinite(cb.ring)], cb.ring[np.isfinite(cb.ring)])
 
@@ -327,20 +327,18 @@ def test_the_band_is_held_at_the_streaming_of_a_progressive_wave(tmp_path):
     assert np.mean(last["edge_streaming_m_s"][ok]) == pytest.approx(form, rel=0.03)
 
 
-def test_the_band_mean_is_its_momentum_over_its_mass_at_any_phase():
-    """band_means over a window in which a station's count goes with the wave, N = 4 + cos wt,
-    and its mean u = m + U cos wt: the particles' mean is m + U / 8 (the plain mean of u would
-    be m), over the window and over the last quarter period whatever the phase it ends at; a
-    nudge of du after each sample adds du / 2 (the saw's mean over the interval after it)."""
+def test_the_band_mean_is_the_samples_mean_over_the_interval_after_each():
+    """band_means over a window of u = m + U cos wt + U2 cos 2wt: m over the window and over
+    the last quarter period whatever the phase it ends at; a nudge of du after each sample
+    adds du / 2 (the saw's mean over the interval after it)."""
     from csph_cli.run.bed_layer import band_means
 
     omega, n, m, big_u, du = 2.0, 32, 0.01, 0.08, 0.002
     for shift in range(0, n, 5):
         t = (shift + np.arange(n)) * (2.0 * np.pi / omega) / n
-        u = (m + big_u * np.cos(omega * t))[:, None]
-        counts = (4.0 + np.cos(omega * t))[:, None]
-        now, whole = band_means(u, counts, np.zeros_like(u), t, omega, n // 4)
-        assert whole == pytest.approx([m + big_u / 8], rel=1e-9)
-        assert now == pytest.approx([m + big_u / 8], rel=1e-9)
-        now, whole = band_means(u, counts, np.full_like(u, du), t, omega, n // 4)
-        assert now == pytest.approx([m + big_u / 8 + du / 2], rel=1e-9)
+        u = (m + big_u * np.cos(omega * t) + 0.2 * big_u * np.cos(2 * omega * t + 1.0))[:, None]
+        now, whole = band_means(u, np.zeros_like(u), t, omega, n // 4)
+        assert whole == pytest.approx([m], rel=1e-9)
+        assert now == pytest.approx([m], rel=1e-9)
+        now, whole = band_means(u, np.full_like(u, du), t, omega, n // 4)
+        assert now == pytest.approx([m + du / 2], rel=1e-9)

@@ -58,33 +58,31 @@ def harmonic(f: np.ndarray, t: np.ndarray, omega: float) -> np.ndarray:
     return (2.0 / t.size) * (np.exp(-1j * omega * t)[:, None] * f).sum(axis=0)
 
 
-def band_means(u, counts, impulses, t, omega: float, recent: int):
+def band_means(u, impulses, t, omega: float, recent: int):
     """(now, whole) per station from a window of samples (rows, whole periods at times t) of
-    the band's mean u, the particles it held and the nudge after each: the band's mean as its
-    momentum over its mass (as a grid's time mean reads it). A sample is taken just before its
-    nudge, at the lowest point of the saw that the nudges and the band's loss make (between
-    nudges the band falls back by about what a nudge gave, near evenly over the interval), so
-    each sample's momentum carries half its nudge. whole: over the window; now: over the last
-    `recent` samples, the momentum's two harmonics taken out, over the window's mean count, so
-    that a loop on it waits an eighth of a period, not half a window. The momentum is
-    demodulated, not u: the count goes with the oscillation, so its product with u has a mean
-    that a quarter's mean of u would read only by its phase."""
-    momentum = (u + 0.5 * impulses) * counts
-    mass = counts.mean(axis=0)
-    waves = np.real(np.outer(np.exp(1j * omega * t), harmonic(momentum, t, omega))
-                    + np.outer(np.exp(2j * omega * t), harmonic(momentum, t, 2.0 * omega)))
-    with np.errstate(invalid="ignore", divide="ignore"):
-        now = (momentum[-recent:] - waves[-recent:]).mean(axis=0) / mass
-        whole = momentum.mean(axis=0) / mass
-    return now, whole
+    the band's mean u and the nudge after each. A sample's mean over the station's particles
+    is the velocity field there at that instant (a Shepard mean with a box for its kernel), so
+    its time mean is the Eulerian mean the theory gives; weighting the samples by the
+    particles they held would give a mean of the band's momentum instead, which carries a
+    drift: the band's particles barely leave it up or down, so under a progressive wave more of
+    them stand in a station while the flow runs forward (measured: the flume's Eulerian mean
+    then 0.65 of the theory). A sample is taken just before its nudge, at the lowest point of
+    the saw that the nudges and the band's loss make (between nudges the band falls back by
+    about what a nudge gave, near evenly over the interval), so each sample carries half its
+    nudge. whole: over the window; now: over the last `recent` samples with the two harmonics
+    taken out, so that a loop on it waits an eighth of a period, not half a window."""
+    v = u + 0.5 * impulses
+    waves = np.real(np.outer(np.exp(1j * omega * t), harmonic(v, t, omega))
+                    + np.outer(np.exp(2j * omega * t), harmonic(v, t, 2.0 * omega)))
+    return (v[-recent:] - waves[-recent:]).mean(axis=0), v.mean(axis=0)
 
 
 class BedStreaming(Callback):
     """Samples the band's mean u at stations along the bed `samples_per_period` times a period;
     over the last `window` periods it takes each station's first and second harmonics, the
     edge streaming u_s from the first, U, and dU/dx, and the band's mean now, M: the last
-    quarter period's with both harmonics taken out (the particles' mean, over the interval
-    after each sample). Each sample it moves the band's u by
+    quarter period's with both harmonics taken out, over the interval after each sample
+    (`band_means`). Each sample it moves the band's u by
     (u_s - M) dt / tau plus a held acceleration F dt, F += (u_s - M) dt / tau_i^2 (tau =
     relaxation periods, tau_i = INTEGRAL_TIME tau).
 
@@ -128,7 +126,6 @@ class BedStreaming(Callback):
         self.parts = [part for part in (flat, face) if part.any()]
         self.n_samples = self.samples_per_period * spec.window
         self.ring = np.full((self.n_samples, nst), np.nan)  # each sample's station mean
-        self.counts = np.zeros((self.n_samples, nst))  # and how many particles it held
         self.impulses = np.zeros((self.n_samples, nst))  # the nudge that followed it
         self.taken = 0
         # half the fit's reach: a sixteenth of a wave length, and four stations at least (the
@@ -151,7 +148,6 @@ class BedStreaming(Callback):
         slot = self.taken % self.n_samples
         with np.errstate(invalid="ignore", divide="ignore"):
             self.ring[slot] = self._sum / self._count
-        self.counts[slot] = self._count
         self.impulses[slot] = 0.0
         self.taken += 1
         if self.taken < self.n_samples:
@@ -159,13 +155,12 @@ class BedStreaming(Callback):
         # the ring in time order: sample j of it was taken at t0 + j dt
         order = -(self.taken % self.n_samples)
         ring = np.roll(self.ring, order, axis=0)
-        counts = np.roll(self.counts, order, axis=0)
         impulses = np.roll(self.impulses, order, axis=0)
         t = (self.taken - self.n_samples + np.arange(self.n_samples)) * self.interval
         valid = np.isfinite(ring).all(axis=0)
         u = np.where(valid, ring, 0.0)
         first = harmonic(u, t, spec.omega)
-        now, whole = band_means(u, counts, impulses, t, spec.omega, self.samples_per_period // 4)
+        now, whole = band_means(u, impulses, t, spec.omega, self.samples_per_period // 4)
         # U, the mean now and the window's mean, smoothed by one fit over the valid stations
         fields = np.where(valid[:, None], np.column_stack([first, now, whole]), np.nan)
         value = np.full(fields.shape, np.nan, dtype=complex)
@@ -198,8 +193,8 @@ class BedStreaming(Callback):
     def state(self):
         def finite(a):
             return np.where(np.isfinite(a), a, 1e300).tolist()
-        return {"ring": finite(self.ring), "counts": self.counts.tolist(),
-                "impulses": self.impulses.tolist(), "taken": self.taken,
+        return {"ring": finite(self.ring), "impulses": self.impulses.tolist(),
+                "taken": self.taken,
                 "held": self.held.tolist(),
                 "periods": [[t, finite(mu), finite(us)] for t, mu, us in self.periods]}
 
@@ -208,11 +203,10 @@ class BedStreaming(Callback):
         if ring.shape != self.ring.shape:
             raise CheckpointMismatch(f"the checkpoint's bed-layer stations are {ring.shape}, the "
                                      f"case's {self.ring.shape}: it belongs to another bed_layer")
-        if "counts" not in state:
-            raise CheckpointMismatch("the checkpoint's bed layer keeps no particle counts: an "
-                                     "older csph wrote it; run the case again without --resume")
+        if "impulses" not in state:
+            raise CheckpointMismatch("the checkpoint's bed layer keeps no nudges: an older csph "
+                                     "wrote it; run the case again without --resume")
         self.ring = np.where(ring >= 1e299, np.nan, ring)
-        self.counts = np.asarray(state["counts"], dtype=float)
         self.impulses = np.asarray(state["impulses"], dtype=float)
         self.taken = int(state["taken"])
         self.held = np.asarray(state["held"], dtype=float)

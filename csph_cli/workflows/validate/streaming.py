@@ -41,6 +41,9 @@ START_PERIODS, PERIODS = 9, 10
 SPACING = 0.03
 NEAR_BED = DEPTH / 3  # the grid rows examined: centres above the bed, below d/3
 GAUGE_X = np.round(WALL - 0.05 - 0.1 * np.arange(30), 2)  # the study's reflection row
+# the Eulerian mean near the bed: velocity gauges one spacing up (the middle of the bed
+# layer's band of two rows) over the wave length before the wall
+BED_GAUGE_X = np.round(WALL - 0.025 - 0.05 * np.arange(80), 3)
 
 
 def case_data(spacing: float, sph: dict | None, out: Path) -> dict:
@@ -58,7 +61,9 @@ def case_data(spacing: float, sph: dict | None, out: Path) -> dict:
         "output": {"frames_every": 0, "dir": str(out)},
         "analysis": {"steady_streaming": {"start": start, "periods": PERIODS, "cell": 0.02}},
         "gauges": {"every": 0.02, "points": [{"name": f"eta_r{i:02d}", "kind": "surface",
-                                              "x": float(x)} for i, x in enumerate(GAUGE_X)]},
+                                              "x": float(x)} for i, x in enumerate(GAUGE_X)]
+                   + [{"name": f"u_bed{i:02d}", "kind": "velocity", "x": float(x),
+                       "z": spacing} for i, x in enumerate(BED_GAUGE_X)]},
     }
 
 
@@ -175,6 +180,29 @@ def bed_layer_budget(run_dir: Path, a: float, edge_A: float,
             / linear}
 
 
+def eulerian_bed(run_dir: Path, t_lo: float, t_hi: float, k: float, n: int) -> dict | None:
+    """The bed gauges' (velocity gauges one spacing up) seaward mean flow over each of the n
+    periods from t_lo, each fitted with A sin(2 k x_w) + B cos + C as the grid's rows are: A of
+    the periods' mean profile and its standard error; None for a run without them."""
+    with xr.open_dataset(run_dir / "gauges.nc") as ds:
+        names = sorted(v for v in ds.data_vars if v.startswith("u_bed") and v.endswith("_u"))
+        if not names:
+            return None
+        t = ds["time"].values
+        x = np.array([float(ds[v].attrs["gauge_x"]) for v in names])
+        z = float(ds[names[0]].attrs["gauge_z"])
+        u = seaward(np.column_stack([ds[v].values for v in names]))
+    region = (x < WALL) & (x > WALL - 2 * math.pi / k)
+    xw = WALL - x[region]
+    edges = t_lo + (t_hi - t_lo) * np.arange(n + 1) / n
+    means = np.array([np.nanmean(u[(t >= a) & (t < b)][:, region], axis=0)
+                      for a, b in zip(edges[:-1], edges[1:], strict=True)])
+    per = np.array([fit_row(xw, row, 2 * k)[0] for row in means])
+    a_mean = fit_row(xw, means.mean(axis=0), 2 * k)[0]
+    return {"z": z, "A": a_mean, "A_se": float(np.std(per, ddof=1) / math.sqrt(n))
+            if n > 1 else math.nan, "u": means.mean(axis=0).tolist(), "x_from_wall": xw.tolist()}
+
+
 def measure(run_dir: Path) -> dict:
     """The bed streaming of one finished run against the theory."""
     k = theory.wavenumber(PERIOD, DEPTH)
@@ -202,6 +230,9 @@ def measure(run_dir: Path) -> dict:
                      "cell_spacing": math.pi / kappa, "cell_spacing_over_quarter_L":
                          (math.pi / kappa) / (L / 4), "u": mean_u.tolist()})
     best = max(rows, key=lambda r: abs(r["A"]) if math.isfinite(r["A"]) else -1)
+    eulerian = eulerian_bed(run_dir, t_lo, t_hi, k, n)
+    if eulerian is not None:
+        eulerian["ratio_measured_a"] = eulerian["A"] / longuet_higgins_A(stand["a"])
     summary = read_summary(run_dir)
     label = load_case(run_dir / "case.yaml").sph.label  # the scheme and what departs from it
     return {"run": str(run_dir), "scheme": label, "spacing": summary["spacing"],
@@ -210,6 +241,7 @@ def measure(run_dir: Path) -> dict:
             "A_theory_measured_a": longuet_higgins_A(stand["a"]),
             "A_theory_target": longuet_higgins_A(HEIGHT), "rows": rows, "edge": best,
             "bed_layer": bed_layer_budget(run_dir, stand["a"], best["A"], (t_lo, t_hi)),
+            "eulerian": eulerian,
             "x_from_wall": xw.tolist(), "quarter_L": L / 4}
 
 
@@ -251,6 +283,13 @@ def budget_lines(results: list[dict]) -> list[str]:
     edge row carries of the band's mean."""
     lines = []
     for m in results:
+        e = m.get("eulerian")
+        if e:
+            lines.append(
+                f"- {m['scheme']}, dx {m['spacing']}: the Eulerian mean {e['z']:.3f} m up "
+                f"(velocity gauges every 0.05 m, the periods' means): A {e['A']:.5f} +- "
+                f"{e['A_se']:.5f} m/s, {e['ratio_measured_a']:.3f} of Longuet-Higgins (a); "
+                f"the grid's edge row is the particles' mean in its cells, a mass-flux mean.")
         b = m.get("bed_layer")
         if b:
             lines.append(
