@@ -13,6 +13,8 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
+from csph_cli.workflows.validate.streaming import band_over_window
+
 
 def region_speed(ds, x0, x1, bed_only=False):
     """Mean of |mean velocity| over the wet cells with x0 <= x < x1 (mm/s); bed_only: the
@@ -34,18 +36,24 @@ def band_against_target(run: Path, x0: float, x1: float,
                         face: bool = False) -> tuple[float, float]:
     """bed_layer.csv over x0 <= x < x1 (face: its stations on a sloped face alone, with
     `bed_layer.faces`): the band's mean fitted to its target (least squares through 0) and the
-    target's rms (mm/s); NaN without a bed layer."""
+    target's rms (mm/s), both over the streaming's window where the run wrote
+    bed_layer_periods.csv, else the last window's; NaN without a bed layer."""
     path = run / "bed_layer.csv"
     if not path.exists():
         return float("nan"), float("nan")
     d = np.genfromtxt(path, delimiter=",", names=True)
     if face and "slope" not in d.dtype.names:
         return float("nan"), float("nan")
-    ok = (np.isfinite(d["edge_streaming_m_s"]) & np.isfinite(d["band_mean_m_s"])
-          & (d["x_m"] >= x0) & (d["x_m"] < x1))
+    target, band = d["edge_streaming_m_s"], d["band_mean_m_s"]
+    with xr.open_dataset(run / "streaming.nc") as ds:
+        window = (float(ds.attrs["window_start_s"]), float(ds.attrs["window_end_s"]))
+    over = band_over_window(run, *window)
+    if over is not None and np.array_equal(over[0], d["x_m"]):
+        band, target = over[1], over[2]
+    ok = np.isfinite(target) & np.isfinite(band) & (d["x_m"] >= x0) & (d["x_m"] < x1)
     if face:
         ok &= d["slope"] != 0.0
-    target, band = d["edge_streaming_m_s"][ok], d["band_mean_m_s"][ok]
+    target, band = target[ok], band[ok]
     if not ok.any():
         return float("nan"), float("nan")
     rms = float(np.sqrt(np.mean(target ** 2)))
