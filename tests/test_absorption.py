@@ -357,3 +357,26 @@ def test_the_bed_layer_budget_splits_the_edge_ratio(tmp_path):
     assert over["band_U_over_linear"] == pytest.approx(0.97, rel=1e-6)
     last = vs.bed_layer_budget(tmp_path, a, edge, (10 * vs.PERIOD, 12 * vs.PERIOD))
     assert last["periods"] == 1 and last["band_over_imposed"] == pytest.approx(0.8, rel=1e-6)
+
+
+def test_the_eulerian_bed_gauges_give_the_streamings_amplitude(tmp_path):
+    """`csph validate streaming`'s Eulerian reading: bed gauges whose u is a standing wave's
+    oscillation plus a steady seaward -u = A sin(2 k x_w) + C give back A over whole periods,
+    with no spread from period to period."""
+    import xarray as xr
+
+    from csph_cli.workflows.validate import streaming as vs
+
+    k, omega = wavenumber(vs.PERIOD, vs.DEPTH), 2 * np.pi / vs.PERIOD
+    t = np.arange(0.0, 12 * vs.PERIOD, 0.02)
+    big_a, c = -0.012, 0.001
+    data = {}
+    for i, x in enumerate(vs.BED_GAUGE_X):
+        xw = vs.WALL - x
+        u = -(big_a * np.sin(2 * k * xw) + c) + 0.2 * np.sin(k * xw) * np.cos(omega * t)
+        data[f"u_bed{i:02d}_u"] = xr.DataArray(u, dims="time",
+                                               attrs={"gauge_x": float(x), "gauge_z": 0.02})
+    xr.Dataset(data, coords={"time": t}).to_netcdf(tmp_path / "gauges.nc")
+    e = vs.eulerian_bed(tmp_path, vs.PERIOD, 11 * vs.PERIOD, k, 10)
+    assert e["A"] == pytest.approx(big_a, rel=2e-3)
+    assert e["A_se"] < 1e-3 * abs(big_a)
