@@ -83,6 +83,16 @@ def test_the_standing_waves_pressure_at_the_wall_is_linear_theorys():
         assert amp[0] == pytest.approx(H * math.cosh(k * z) / math.cosh(k * D), rel=5e-3)
 
 
+def test_the_pressure_head_at_the_still_level_is_the_surface():
+    """cosh(kz) / cosh(kd) is 1 at z = d for every component: the head there is eta, sample by
+    sample, transient and all."""
+    kw = dict(kind="flap", height=H, period=T, depth=D, ramp=RAMP, wall_x=5.4)
+    t, eta = flume_surface([3.0, 5.4], 12.0, **kw)
+    t2, head = flume_pressure_head([3.0, 5.4], D, 12.0, **kw)
+    assert np.array_equal(t, t2)
+    assert np.allclose(head, eta, rtol=0, atol=1e-12)
+
+
 def test_a_far_wall_changes_nothing_before_its_reflection_can_arrive():
     """In a long flume the later images travel further than the FFT's signal is long: summed,
     their slow tail wrapped round into the window (2 % of H at 1 m). Images that cannot arrive

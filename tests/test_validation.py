@@ -103,18 +103,28 @@ def test_exact_standing_wave_gives_zero_error(tmp_path):
     assert vs["error_percent"] == pytest.approx(100 * (f["height"] / lin - 1), rel=1e-3)
     # the wall's run-up, pressures and load of that exact wave against linear theory
     wall = {k: v for k, v in m.items() if k.startswith(("runup", "wall_pressure", "wall_force",
-                                                         "wall_moment")) and "_2nd" not in k}
+                                                         "wall_moment"))
+            and "_2nd" not in k and not k.endswith("_linear_window")}
     mean = wall.pop("wall_force_mean")  # the set-up of second order beside rho g d^2 / 2
     assert mean["value"] - mean["reference"] == pytest.approx(
         m["wall_force_mean_2nd"]["reference"], rel=1e-3)
-    n_pressures = sum(k.startswith("wall_pressure_amplitude") and not k.endswith("_vs_runup")
-                      for k in m)
+    n_pressures = sum(k.startswith("wall_pressure_amplitude")
+                      and not k.endswith(("_vs_runup", "_linear_window")) for k in m)
     assert n_pressures == 6  # every 0.1 m up the wall from 0.1 m, below the still level
     # run-up against both splits; each pressure against the fitted and the run-up's amplitude;
     # force and moment against the three; the mean force
     assert len(wall) == 2 + 2 * n_pressures + 6
     for key, v in wall.items():
         assert abs(v["error_percent"]) < 0.01, (key, v)
+    # against linear theory of the same flume and window at the wall, gauge by gauge: the
+    # window is not steady, so its amplitudes lie below the endless standing wave's (the
+    # ramp's train not yet full there), a little more at depth
+    window = {k: v for k, v in m.items() if k.endswith("_vs_linear_window")
+              and k.startswith("wall_pressure")}
+    assert len(window) == n_pressures
+    for key, v in window.items():
+        steady = v["value"]  # the exact wave's own amplitude
+        assert 0.85 * steady < v["reference"] < steady, (key, v)
     # the same pressures at the wave number of the wave length formed: linear theory's here
     formed = {k: v for k, v in m.items() if k.endswith("_formed_k")}
     assert len(formed) == n_pressures
