@@ -173,22 +173,29 @@ def wall_loads(gauges: xr.Dataset, t, win, omega: float, k: float, d: float, sta
     return out
 
 
-def wall_pressures_linear_window(gauges: xr.Dataset, t, win, omega: float, flume: dict,
+def envelope_nodes(X: np.ndarray, amp: np.ndarray, length: float) -> tuple[float, float, float]:
+    """The envelope's minima nearest L/4 and 3L/4 from the wall, and twice their spacing (the
+    wave length the nodes say)."""
+    minima = st.local_extrema(X, amp, "min")
+    node1, node2 = st.nearest(minima, 0.25 * length), st.nearest(minima, 0.75 * length)
+    return node1, node2, 2.0 * (node2 - node1) if math.isfinite(node1 + node2) else math.nan
+
+
+def wall_pressures_linear_window(gauges: xr.Dataset, metrics: dict, omega: float, flume: dict,
                                  wall: float, t_lo: float, t_hi: float) -> dict:
-    """The wall-pressure gauges' period-T amplitudes against linear theory of the same flume and
-    window at the wall (analysis.flume_transient: the ramp, dispersion, the wall and the
-    paddle's re-reflection), height by height: what the solver loses, the window's transient
-    and its shorter node spacing left out."""
-    names = sorted(v for v in gauges.data_vars if v.startswith("pw_"))
+    """The wall-pressure gauges' period-T amplitudes (wall_loads' metrics) against linear theory
+    of the same flume and window at the wall (analysis.flume_transient: the ramp, dispersion,
+    the wall and the paddle's re-reflection), height by height: what the solver loses, the
+    window's transient and its shorter node spacing left out."""
     out = {}
-    for name in names:
+    for name in sorted(v for v in gauges.data_vars if v.startswith("pw_")):
         z = float(gauges[name].attrs["gauge_z"])
-        _, amp, *_ = _two_harmonics(t[win], gauges[name].values[win], omega)
         t_lin, head = flume_pressure_head([wall], z, t_hi, **flume)
         in_win = (t_lin >= t_lo) & (t_lin <= t_hi)
         _, lin, *_ = _two_harmonics(t_lin[in_win], head[in_win, 0], omega)
+        measured = metrics[f"wall_pressure_amplitude_z{z:.2f}"]["value"]
         out[f"wall_pressure_amplitude_z{z:.2f}_vs_linear_window"] = metric(
-            float(amp[0]), RHO_G * float(lin[0]), "Pa", "period-T amplitude on the wall against "
+            measured, RHO_G * float(lin[0]), "Pa", "period-T amplitude on the wall against "
             "linear theory of the same flume and window there")
     return out
 
@@ -272,10 +279,8 @@ def analyse(gauges: xr.Dataset, f: dict) -> dict:
     mean, amp, phase = st.harmonic_fit(t[win], eta[win], omega)
 
     # nodes and antinodes of the envelope, against linear theory's L/4, 3L/4 and L/2, L
-    minima, maxima = st.local_extrema(X, amp, "min"), st.local_extrema(X, amp, "max")
-    node1, node2 = st.nearest(minima, 0.25 * length), st.nearest(minima, 0.75 * length)
-    anti1 = st.nearest(maxima, 0.5 * length)
-    formed = 2.0 * (node2 - node1) if math.isfinite(node1 + node2) else math.nan
+    node1, node2, formed = envelope_nodes(X, amp, length)
+    anti1 = st.nearest(st.local_extrema(X, amp, "max"), 0.5 * length)
 
     # profiles at a crest at the wall and half a period later, about each gauge's mean level
     crests = st.phase_times(phase[0], omega, t_lo, t_hi - 0.5 * period)
@@ -323,16 +328,13 @@ def analyse(gauges: xr.Dataset, f: dict) -> dict:
     flume = {"kind": f["kind"], "height": height, "period": period, "depth": d,
              "ramp": f["ramp"], "wall_x": f["flume_length"], "hinge_z": f["hinge_z"],
              "dt": SAMPLE_EVERY}
-    t_lin, eta_lin = flume_surface(f["flume_length"] - X[row], t_hi, **flume)
-    l_inc, l_ref, _ = split_row(t_lin, eta_lin, -X[row], omega, k, t_lo, t_hi)
+    t_lin, eta_lin = flume_surface(f["flume_length"] - X, t_hi, **flume)
+    l_inc, l_ref, _ = split_row(t_lin, eta_lin[:, row], -X[row], omega, k, t_lo, t_hi)
     standing_wall_linear = abs(l_inc + l_ref)
     # linear theory's own nodes in this window: the ramp's transient shapes its envelope too
-    t_all, eta_all = flume_surface(f["flume_length"] - X, t_hi, **flume)
-    in_all = (t_all >= t_lo) & (t_all <= t_hi)
-    _, amp_lin, _ = st.harmonic_fit(t_all[in_all], eta_all[in_all], omega)
-    minima_lin = st.local_extrema(X, amp_lin, "min")
-    lin1, lin2 = st.nearest(minima_lin, 0.25 * length), st.nearest(minima_lin, 0.75 * length)
-    formed_linear = 2.0 * (lin2 - lin1) if math.isfinite(lin1 + lin2) else math.nan
+    in_lin = (t_lin >= t_lo) & (t_lin <= t_hi)
+    _, amp_lin, _ = st.harmonic_fit(t_lin[in_lin], eta_lin[in_lin], omega)
+    formed_linear = envelope_nodes(X, amp_lin, length)[2]
     t_u, u_lin = flume_velocity([f["flume_length"] - 0.25 * length], float(z[j]), t_hi, **flume)
     win_u = (t_u >= t_lo) & (t_u <= t_hi)
     u_lin_max = float(np.max(np.abs(u_lin[win_u, 0])))
@@ -400,8 +402,8 @@ def analyse(gauges: xr.Dataset, f: dict) -> dict:
     m.update(wall_loads(gauges, t, win, omega, k, d, standing_wall, standing_near, RHO_G,
                         rest_window(f["flume_length"], d),
                         2 * math.pi / formed if formed > 0 else math.nan))
-    m.update(wall_pressures_linear_window(gauges, t, win, omega, flume, f["flume_length"],
-                                          t_lo, t_hi))
+    m.update(wall_pressures_linear_window(gauges, m, omega, flume, f["flume_length"], t_lo,
+                                          t_hi))
     return {"metrics": m, "window": [t_lo, t_hi], "window_clean": clean,
             "profiles": profiles, "envelope": {"X": X, "amplitude": amp},
             "node_velocity": {"z": z, "max": umax, "first_harmonic": uamp, "linear": u_linear},
