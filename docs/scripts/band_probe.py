@@ -11,7 +11,6 @@ The probe's sampling instants enter the time loop's steps, so its run is a reali
 own, not the validation's run to the bit. The figures of the note were measured on 9ca23e4's
 loop, whose band reading was each sample's plain mean before its nudge."""
 
-import math
 import sys
 from pathlib import Path
 
@@ -73,7 +72,7 @@ def report(run: Path) -> None:
     k = theory.wavenumber(vs.PERIOD, vs.DEPTH)
 
     def projected(x, u):
-        region = (x < vs.WALL) & (x > vs.WALL - 2 * math.pi / k) & np.isfinite(u)
+        region = vs.before_wall(x) & np.isfinite(u)
         return vs.fit_row(vs.WALL - x[region], vs.seaward(u[region]), 2 * k)[0]
 
     x, plain, plain_n, sum_u, count = (d[n] for n in ("x", "plain", "plain_n", "sum_u", "count"))

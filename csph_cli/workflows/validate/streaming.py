@@ -108,6 +108,12 @@ def best_wavenumber(xw: np.ndarray, u: np.ndarray, k: float) -> float:
     return best
 
 
+def before_wall(x: np.ndarray) -> np.ndarray:
+    """Which of x lie within the wave length before the wall: the span every row, band and gauge
+    profile is fitted over."""
+    return (x < WALL) & (x > WALL - theory.wavelength(PERIOD, DEPTH))
+
+
 def longuet_higgins_A(a: float) -> float:
     """A_LH = -(3/8) a^2 omega k / sinh^2(kd): the theory's amplitude of sin(2 k x_w) in the
     seaward bed streaming of a standing wave of amplitude a at the study's flume."""
@@ -162,13 +168,13 @@ def bed_layer_budget(run_dir: Path, a: float, edge_A: float,
     else:
         x_b, band_u, edge_u, periods = (table["x_m"], table["band_mean_m_s"],
                                         table["edge_streaming_m_s"], 1)
-    region_b = (x_b < WALL) & (x_b > WALL - 2 * math.pi / k)
+    region_b = before_wall(x_b)
     xw_b = WALL - x_b[region_b]
     imposed = fit_row(xw_b, seaward(edge_u[region_b]), 2 * k)[0]
     band = fit_row(xw_b, seaward(band_u[region_b]), 2 * k)[0]
     lh = longuet_higgins_A(a)
     x = table["x_m"]
-    region = (x < WALL) & (x > WALL - 2 * math.pi / k)
+    region = before_wall(x)
     shape = np.abs(np.sin(k * (WALL - x[region])))
     amp = table["amplitude_m_s"][region]
     ok = np.isfinite(amp)
@@ -192,7 +198,7 @@ def eulerian_bed(run_dir: Path, t_lo: float, t_hi: float, k: float, n: int) -> d
         x = np.array([float(ds[v].attrs["gauge_x"]) for v in names])
         z = float(ds[names[0]].attrs["gauge_z"])
         u = seaward(np.column_stack([ds[v].values for v in names]))
-    region = (x < WALL) & (x > WALL - 2 * math.pi / k)
+    region = before_wall(x)
     xw = WALL - x[region]
     edges = t_lo + (t_hi - t_lo) * np.arange(n + 1) / n
     means = np.array([np.nanmean(u[(t >= a) & (t < b)][:, region], axis=0)
@@ -214,7 +220,7 @@ def measure(run_dir: Path) -> dict:
         t_lo, t_hi = float(ds.attrs["window_start_s"]), float(ds.attrs["window_end_s"])
     u_k = u_k[complete] if complete.sum() >= 2 else u_k
     n = u_k.shape[0]
-    region = (x < WALL) & (x > WALL - L)
+    region = before_wall(x)
     xw = WALL - x[region]
     stand = standing_amplitude(run_dir, t_lo, t_hi, k)
     rows = []
