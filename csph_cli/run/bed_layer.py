@@ -77,6 +77,16 @@ def band_means(u, impulses, t, omega: float, recent: int):
     return (v[-recent:] - waves[-recent:]).mean(axis=0), v.mean(axis=0)
 
 
+def _to_json(a: np.ndarray) -> list:
+    """A checkpoint's list of a, NaN (no reading) written as 1e300: JSON has no NaN."""
+    return np.where(np.isfinite(a), a, 1e300).tolist()
+
+
+def _from_json(a) -> np.ndarray:
+    a = np.asarray(a, dtype=float)
+    return np.where(a >= 1e299, np.nan, a)
+
+
 class BedStreaming(Callback):
     """Samples the band's mean u at stations along the bed `samples_per_period` times a period;
     over the last `window` periods it takes each station's first and second harmonics, the
@@ -191,12 +201,9 @@ class BedStreaming(Callback):
                                  float(self.held[ok].mean())))
 
     def state(self):
-        def finite(a):
-            return np.where(np.isfinite(a), a, 1e300).tolist()
-        return {"ring": finite(self.ring), "impulses": self.impulses.tolist(),
-                "taken": self.taken,
-                "held": self.held.tolist(),
-                "periods": [[t, finite(mu), finite(us)] for t, mu, us in self.periods]}
+        return {"ring": _to_json(self.ring), "impulses": self.impulses.tolist(),
+                "taken": self.taken, "held": self.held.tolist(),
+                "periods": [[t, _to_json(mu), _to_json(us)] for t, mu, us in self.periods]}
 
     def restore(self, state) -> None:
         ring = np.asarray(state["ring"], dtype=float)
@@ -206,15 +213,12 @@ class BedStreaming(Callback):
         if "impulses" not in state:
             raise CheckpointMismatch("the checkpoint's bed layer keeps no nudges: an older csph "
                                      "wrote it; run the case again without --resume")
-        self.ring = np.where(ring >= 1e299, np.nan, ring)
+        self.ring = _from_json(ring)
         self.impulses = np.asarray(state["impulses"], dtype=float)
         self.taken = int(state["taken"])
         self.held = np.asarray(state["held"], dtype=float)
-
-        def read(a):
-            a = np.asarray(a, dtype=float)
-            return np.where(a >= 1e299, np.nan, a)
-        self.periods = [(float(t), read(mu), read(us)) for t, mu, us in state["periods"]]
+        self.periods = [(float(t), _from_json(mu), _from_json(us))
+                        for t, mu, us in state["periods"]]
 
     def finalize(self, sim) -> None:
         """bed_layer.csv: each station's near-bed amplitude and phase, its band's mean and the
